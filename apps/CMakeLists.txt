@@ -1,0 +1,12 @@
+# Command-line programs built on the library. Each is apps/<name>/main.cpp.
+file(GLOB CDBCM_APP_DIRS LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
+foreach(dir IN LISTS CDBCM_APP_DIRS)
+  if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/main.cpp")
+    get_filename_component(name "${dir}" NAME)
+    add_executable(${name} "${dir}/main.cpp")
+    target_link_libraries(${name} PRIVATE cdbcm_dev)
+    if(CDBCM_INSTALL)
+      install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    endif()
+  endif()
+endforeach()

@@ -1,0 +1,25 @@
+#pragma once
+// Axis-aligned bounding box.
+
+#include <algorithm>
+
+#include "cdbcm/geometry/vec.hpp"
+
+namespace cdbcm::geometry {
+
+struct aabb {
+  vec2 min{0, 0};  ///< lower-left corner (m)
+  vec2 max{0, 0};  ///< upper-right corner (m)
+
+  vec2 extent() const { return max - min; }
+  vec2 center() const { return 0.5 * (min + max); }
+  bool overlaps(const aabb& o) const {
+    return min.x() <= o.max.x() && o.min.x() <= max.x() && min.y() <= o.max.y() && o.min.y() <= max.y();
+  }
+  bool contains(const vec2& p) const {
+    return p.x() >= min.x() && p.x() <= max.x() && p.y() >= min.y() && p.y() <= max.y();
+  }
+  aabb inflated(double margin) const { return {min.array() - margin, max.array() + margin}; }
+};
+
+}  // namespace cdbcm::geometry

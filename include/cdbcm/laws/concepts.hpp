@@ -1,0 +1,39 @@
+#pragma once
+// The ContactLaw policy concept.
+//
+// A contact law decides, for one contact point, whether it takes part in the step and what
+// impulse it carries given its local problem (laws/local_problem.hpp). It never sees the
+// simulator. Requirements, numbered so that diagnostics and docs can refer to them:
+//
+//  (1) L is copyable and default constructible; its parameters are public data members with
+//      units in their comments, checked by validate().
+//  (2) L::name is a static constexpr std::string_view, used in manifests and benchmark labels.
+//  (3) L::point_state is a trivially copyable type the simulator stores for every contact point
+//      of this law (empty for laws without memory; bond state for cohesive laws).
+//  (4) law.is_active(problem, state) -> bool: whether the point enters the sweep this step.
+//      An inactive point carries no impulse.
+//  (5) law.solve_local(problem, state) -> local_solution: the exact solution of the local
+//      problem, the impulse satisfying the law with w = W R + b (+ its own shifts).
+//  (6) law.validate() throws cdbcm::input_error naming the field if a parameter is out of range.
+
+#include <concepts>
+#include <string_view>
+#include <type_traits>
+
+#include "cdbcm/laws/local_problem.hpp"
+
+namespace cdbcm::laws {
+
+template <class L>
+concept ContactLaw =
+    std::copyable<L> && std::default_initializable<L> &&
+    requires { { L::name } -> std::convertible_to<std::string_view>; } &&
+    requires { typename L::point_state; } &&
+    std::is_trivially_copyable_v<typename L::point_state> &&
+    requires(const L& law, const local_problem& p, const typename L::point_state& s) {
+      { law.is_active(p, s) } -> std::same_as<bool>;
+      { law.solve_local(p, s) } -> std::same_as<local_solution>;
+      law.validate();
+    };
+
+}  // namespace cdbcm::laws

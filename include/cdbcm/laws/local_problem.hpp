@@ -1,0 +1,53 @@
+#pragma once
+// The narrow view a contact law sees: the 2x2 local problem of one contact point with every
+// other impulse frozen (docs/theory.md, "Nonlinear Gauss-Seidel").
+//
+// Components are ordered (t, n): t = z x n is the tangent, n the normal pointing from the
+// antagonist j to the candidate i. With R the impulse of this point over the step (N s/m,
+// per unit thickness) and W its diagonal Delassus block,
+//     u+ = W R + b
+// is the relative velocity at the end of the step. The law turns u+ into the velocity its
+// complementarity conditions act on (for example w = u+ + E u- with restitution) and solves
+// for R exactly.
+
+#include <cstdint>
+
+namespace cdbcm::laws {
+
+/// An impulse in the contact frame (N s/m).
+struct impulse2 {
+  double t = 0;  ///< tangential component
+  double n = 0;  ///< normal component, > 0 in compression
+};
+
+/// A relative velocity in the contact frame (m/s).
+struct velocity2 {
+  double t = 0;
+  double n = 0;  ///< > 0 when separating
+};
+
+/// The local problem of one contact point.
+struct local_problem {
+  double w_tt = 0, w_tn = 0, w_nn = 0;  ///< symmetric positive definite Delassus block (m/s per N s/m)
+  double b_t = 0, b_n = 0;              ///< end-of-step relative velocity without this point's impulse (m/s)
+  velocity2 restitution_shift;          ///< E u- from the restitution rule; a law adds it if it uses restitution
+  double gap = 0;                       ///< gap at the intermediate configuration q_m (m), < 0 in overlap
+  double theta_h = 0;                   ///< theta times the time step (s)
+};
+
+/// What the local solve found for one point.
+enum class contact_status : std::uint8_t {
+  inactive,        ///< not in the sweep this step (predicted gap open)
+  open,            ///< in the sweep, no impulse
+  stick,           ///< inside the cone (or an intact rigid bond)
+  slide_positive,  ///< on the cone, impulse along +t
+  slide_negative,  ///< on the cone, impulse along -t
+  yielding,        ///< a cohesive point at its threshold (plastic flow)
+};
+
+struct local_solution {
+  impulse2 r;
+  contact_status status = contact_status::open;
+};
+
+}  // namespace cdbcm::laws

@@ -1,0 +1,43 @@
+#pragma once
+// The paper's restitution rule (Orozco et al., Eq. 1): Signorini and Coulomb act on the
+// weighted means  u_n = (u_n+ + e_n u_n-)/(1 + e_n),  u_t = (u_t+ + e_t u_t-)/(1 + e_t).
+// A positive factor leaves a complementarity condition unchanged, so the law works on
+// w = u+ + E u- with E = diag(e_t, e_n) (as LMGC90's RST_CLB does).
+// The shift applies only to a true impact (u_n- < 0): a contact already separating at the start
+// of the step must not be pulled back by its own restitution.
+
+#include <string_view>
+
+#include "cdbcm/error.hpp"
+#include "cdbcm/restitution/concepts.hpp"
+
+namespace cdbcm::restitution {
+
+struct weighted_mean {
+  static constexpr std::string_view name = "weighted_mean";
+
+  double e_n = 0.0;  ///< normal restitution coefficient in [0, 1] (dimensionless)
+  double e_t = 0.0;  ///< tangential restitution coefficient in [0, 1] (dimensionless)
+
+  laws::velocity2 shift(const laws::velocity2& u_minus) const {
+    if (u_minus.n >= 0) return {0, 0};
+    return {e_t * u_minus.t, e_n * u_minus.n};
+  }
+
+  void validate() const {
+    require_in_range("restitution.e_n", e_n, 0.0, 1.0);
+    require_in_range("restitution.e_t", e_t, 0.0, 1.0);
+  }
+};
+
+/// Perfectly inelastic contact (e_n = e_t = 0): the end-of-step velocity alone enters the law.
+struct none {
+  static constexpr std::string_view name = "none";
+  laws::velocity2 shift(const laws::velocity2&) const { return {0, 0}; }
+  void validate() const {}
+};
+
+static_assert(RestitutionRule<weighted_mean>);
+static_assert(RestitutionRule<none>);
+
+}  // namespace cdbcm::restitution
