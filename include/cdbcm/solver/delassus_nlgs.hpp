@@ -1,0 +1,226 @@
+#pragma once
+// Nonlinear Gauss-Seidel on an assembled Delassus problem u = W r + q (physics.md 4.1-4.2,
+// 4.7-4.8): in every sweep, for each contact c in the SweepOrder,
+//     b_c = q_c + sum_{d != c} W_cd r_d           velocity without c's own impulse
+//     r_c <- omega LocalSolve(W_cc, b_c, mu_c) + (1 - omega) r_c
+// with the exact 2x2 Signorini-Coulomb solve of laws/coulomb_local_solver.hpp. Convergence is
+// judged by the natural-map error itself (solver/natural_map_error.hpp), evaluated before the
+// first sweep and then every check_every sweeps; each evaluation costs one product W r.
+//
+// A diagonal block that is not exactly symmetric (round-off in recorded problems) is split as
+// W_cc = S_cc + A_cc with S symmetric: the local solver sees S, and A_cc r_c (with the impulse
+// of the previous visit) goes into b_c. The fixed point of the sweep is then the exact solution
+// for the full W, so the natural-map error can reach zero.
+//
+// Two ways to obtain b_c, same iterates up to round-off:
+//   row_recompute: b_c from block row c of W at each visit (reads the row, writes r_c);
+//   incremental:   keeps u = W r + q and, after each visit, u += W_{.c} dr_c (walks block
+//                  column c of a column-major copy of W).
+// Measured on the FC2D suite, row_recompute is the faster (benchmarks/solver/fc2d_*.bench.cpp)
+// and is the default. Nothing is allocated once the solver is constructed.
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "cdbcm/error.hpp"
+#include "cdbcm/laws/coulomb_local_solver.hpp"
+#include "cdbcm/laws/local_problem.hpp"
+#include "cdbcm/solver/delassus.hpp"
+#include "cdbcm/solver/natural_map_error.hpp"
+#include "cdbcm/solver/sweep/concepts.hpp"
+#include "cdbcm/solver/sweep/shuffled.hpp"
+
+namespace cdbcm::solver {
+
+enum class velocity_update : std::uint8_t {
+  row_recompute,  ///< b_c from block row c at every visit
+  incremental,    ///< u kept up to date by impulse increments
+};
+
+struct delassus_nlgs_options {
+  double tolerance = 1e-5;     ///< natural-map error to reach (relative to |q|, dimensionless)
+  int max_iterations = 10000;  ///< sweep cap
+  int check_every = 5;         ///< sweeps between two error evaluations (each costs about 0.3 sweep)
+  double relaxation = 1.0;     ///< omega in (0, 2); 1 is plain Gauss-Seidel
+  std::uint64_t seed = 0x2C0FFEE5EEDull;  ///< handed to SweepOrder::begin_step (the shuffled permutations)
+  velocity_update update = velocity_update::row_recompute;
+
+  void validate() const {
+    require_non_negative("delassus_nlgs_options.tolerance", tolerance);
+    if (max_iterations < 0)
+      throw input_error("delassus_nlgs_options.max_iterations",
+                        "must be >= 0, got " + std::to_string(max_iterations));
+    if (check_every < 1)
+      throw input_error("delassus_nlgs_options.check_every",
+                        "must be >= 1, got " + std::to_string(check_every));
+    require_finite("delassus_nlgs_options.relaxation", relaxation);
+    if (!(relaxation > 0 && relaxation < 2))
+      throw input_error("delassus_nlgs_options.relaxation",
+                        "must lie in (0, 2), got " + cdbcm::detail::format_value(relaxation));
+  }
+};
+
+struct delassus_nlgs_result {
+  std::vector<laws::impulse2> r;                           ///< impulses per contact, (t, n) (N s/m)
+  int iterations = 0;                                      ///< sweeps performed
+  double error = std::numeric_limits<double>::infinity();  ///< natural-map error of r
+  bool converged = false;                                  ///< error <= tolerance
+  double solve_seconds = 0;                                ///< wall time of solve() (s)
+};
+
+/// NLGS solver bound to one problem (which must outlive it). Construction validates the
+/// problem and allocates every buffer; solve(), sweep() and residual() allocate nothing.
+template <sweep::SweepOrder Order = sweep::shuffled>
+class delassus_nlgs {
+ public:
+  explicit delassus_nlgs(const delassus_problem& problem, delassus_nlgs_options options = {},
+                         Order order = {})
+      : problem_(problem), options_(options), order_(std::move(order)) {
+    options_.validate();
+    problem_.validate();
+    const std::size_t nc = problem_.contacts();
+    local_.resize(nc);
+    for (std::size_t c = 0; c < nc; ++c) {
+      const block2 w = problem_.W.diagonal(c);
+      const double tn = 0.5 * (w.tn + w.nt);
+      // The local solver divides by these: a contact without a positive definite diagonal
+      // block has no well-posed local problem.
+      if (!problem_.W.has_diagonal(c) || !(w.tt > 0) || !(w.nn > 0) || !(w.tt * w.nn - tn * tn > 0))
+        throw input_error("W block (" + std::to_string(c) + ", " + std::to_string(c) + ")",
+                          "must have a symmetric part that is positive definite, got (tt, tn, nt, nn) = (" +
+                              cdbcm::detail::format_value(w.tt) + ", " + cdbcm::detail::format_value(w.tn) +
+                              ", " + cdbcm::detail::format_value(w.nt) + ", " +
+                              cdbcm::detail::format_value(w.nn) + ")");
+      local_[c] = {w.tt, tn, w.nn};
+    }
+    if (options_.update == velocity_update::incremental) by_column_ = problem_.W.column_major();
+    r_.assign(nc, {});
+    u_.assign(nc, {});
+    visit_.resize(nc);
+    q_norm_ = velocity_norm(problem_.q);
+  }
+
+  /// Sets the starting impulses (zero if empty) and restarts the sweep order from the seed.
+  void reset(std::span<const laws::impulse2> warm_start = {}) {
+    if (!warm_start.empty() && warm_start.size() != r_.size())
+      throw input_error("delassus_nlgs.warm_start", "has " + std::to_string(warm_start.size()) +
+                                                        " contacts, the problem has " +
+                                                        std::to_string(r_.size()));
+    if (warm_start.empty())
+      std::fill(r_.begin(), r_.end(), laws::impulse2{});
+    else
+      std::copy(warm_start.begin(), warm_start.end(), r_.begin());
+    std::iota(visit_.begin(), visit_.end(), std::uint32_t{0});
+    order_.begin_step(options_.seed);
+    sweeps_ = 0;
+    if (options_.update == velocity_update::incremental) problem_.W.multiply_add(r_, problem_.q, u_);
+  }
+
+  /// One sweep over every contact.
+  void sweep() {
+    order_.arrange(visit_, sweeps_);
+    if (options_.update == velocity_update::incremental)
+      sweep_incremental();
+    else
+      sweep_rows();
+    ++sweeps_;
+  }
+
+  /// Natural-map residual of the current impulses; refreshes u = W r + q exactly.
+  natural_map_residual residual() {
+    problem_.W.multiply_add(r_, problem_.q, u_);
+    return natural_map(r_, u_, problem_.mu, q_norm_);
+  }
+
+  /// Sweeps from warm_start (or zero) until the natural-map error reaches the tolerance or
+  /// max_iterations sweeps are done.
+  delassus_nlgs_result solve(std::span<const laws::impulse2> warm_start = {}) {
+    const auto start = std::chrono::steady_clock::now();
+    reset(warm_start);
+    delassus_nlgs_result out;
+    out.error = residual().error();
+    while (!(out.error <= options_.tolerance) && std::isfinite(out.error) &&
+           sweeps_ < options_.max_iterations) {
+      const int block = std::min(options_.check_every, options_.max_iterations - sweeps_);
+      for (int k = 0; k < block; ++k) sweep();
+      out.error = residual().error();
+    }
+    out.converged = out.error <= options_.tolerance;
+    out.iterations = sweeps_;
+    out.r = r_;
+    out.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
+
+  std::span<const laws::impulse2> impulses() const { return r_; }
+  int sweeps() const { return sweeps_; }
+  const delassus_nlgs_options& options() const { return options_; }
+
+ private:
+  struct symmetric_block {
+    double tt, tn, nn;
+  };
+
+  laws::impulse2 relax(const laws::impulse2& solved, const laws::impulse2& old) const {
+    const double w = options_.relaxation;
+    if (w == 1.0) return solved;
+    return {w * solved.t + (1 - w) * old.t, w * solved.n + (1 - w) * old.n};
+  }
+
+  laws::impulse2 visit(std::uint32_t c, const laws::velocity2& u_c) const {
+    const symmetric_block& s = local_[c];
+    const laws::impulse2& rc = r_[c];
+    const double b_t = u_c.t - (s.tt * rc.t + s.tn * rc.n);
+    const double b_n = u_c.n - (s.tn * rc.t + s.nn * rc.n);
+    const auto sol = laws::solve_coulomb_local(s.tt, s.tn, s.nn, b_t, b_n, problem_.mu[c]);
+    return relax(sol.r, rc);
+  }
+
+  void sweep_rows() {
+    for (const std::uint32_t c : visit_) r_[c] = visit(c, problem_.W.row_times(c, r_, problem_.q[c]));
+  }
+
+  void sweep_incremental() {
+    const auto columns = by_column_.columns();
+    const auto blocks = by_column_.blocks();
+    for (const std::uint32_t c : visit_) {
+      const laws::impulse2 next = visit(c, u_[c]);
+      const laws::impulse2 dr{next.t - r_[c].t, next.n - r_[c].n};
+      r_[c] = next;
+      if (dr.t == 0 && dr.n == 0) continue;
+      for (std::uint32_t k = by_column_.row_begin(c); k < by_column_.row_end(c); ++k) {
+        const block2& w = blocks[k];
+        laws::velocity2& ue = u_[columns[k]];
+        ue.t += w.tt * dr.t + w.tn * dr.n;
+        ue.n += w.nt * dr.t + w.nn * dr.n;
+      }
+    }
+  }
+
+  const delassus_problem& problem_;
+  delassus_nlgs_options options_;
+  Order order_;
+  std::vector<symmetric_block> local_;
+  delassus_matrix by_column_;
+  std::vector<laws::impulse2> r_;
+  std::vector<laws::velocity2> u_;
+  std::vector<std::uint32_t> visit_;
+  double q_norm_ = 0;
+  int sweeps_ = 0;
+};
+
+/// Solves problem p by NLGS from warm_start (or zero impulses).
+template <sweep::SweepOrder Order = sweep::shuffled>
+delassus_nlgs_result solve_delassus_nlgs(const delassus_problem& p, const delassus_nlgs_options& options = {},
+                                         Order order = {}, std::span<const laws::impulse2> warm_start = {}) {
+  delassus_nlgs<Order> solver(p, options, std::move(order));
+  return solver.solve(warm_start);
+}
+
+}  // namespace cdbcm::solver
