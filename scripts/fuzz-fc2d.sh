@@ -24,4 +24,4 @@ done
 cp -n "${seeds[@]}" "$out/corpus/" 2>/dev/null || true
 
 exec "$out/fc2d_reader_fuzzer" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
-  -artifact_prefix="$out/artifacts/" -print_final_stats=1 "$@" "$out/corpus"
+  -dict=tests/fuzz/fc2d.dict -artifact_prefix="$out/artifacts/" -print_final_stats=1 "$@" "$out/corpus"

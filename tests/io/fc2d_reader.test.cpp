@@ -388,8 +388,12 @@ TEST_SUITE("io/fc2d_reader") {
     int files = 0;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
       if (!entry.is_regular_file() || entry.path().filename() == "README.md") continue;
-      CAPTURE(entry.path().filename().string());
-      parses(slurp(entry.path()));  // any exception other than input_error fails the test
+      const std::string name = entry.path().filename().string();
+      CAPTURE(name);
+      const bool ok = parses(slurp(entry.path()));  // any other exception than input_error fails
+      // Hand-made probes say what they expect in their name; fuzzer finds may go either way.
+      if (name.rfind("valid_", 0) == 0) CHECK(ok);
+      if (name.rfind("invalid_", 0) == 0) CHECK_FALSE(ok);
       ++files;
     }
     CHECK(files > 0);

@@ -210,8 +210,9 @@ inline void read_dense(fc2d_tokens& in, std::size_t n, std::vector<solver::block
 
 inline void read_sparse_block(fc2d_tokens& in, std::size_t nc, std::vector<solver::block_entry>& entries) {
   const long long max_blocks = static_cast<long long>(in.size() / 2);
-  const auto nbblocks =
-      static_cast<std::size_t>(in.integer("the number of blocks nbblocks >= 0", 0, max_blocks));
+  const auto nbblocks = static_cast<std::size_t>(in.integer(
+      "the number of blocks nbblocks in [0, " + std::to_string(max_blocks) + "] (bounded by the file size)",
+      0, max_blocks));
   if (nbblocks == 0) return;  // the format writes nothing else for an empty matrix
   const auto lnc = static_cast<long long>(nc);
   in.integer("the block row count nc = " + str(nc), lnc, lnc);
@@ -275,8 +276,9 @@ inline void read_csparse(fc2d_tokens& in, std::size_t n, std::vector<solver::blo
     in.literal("nzmax:", "'nzmax:'");
     const long long nzmax = in.integer("nzmax >= 0", 0, std::numeric_limits<long long>::max());
     in.literal("nnz:", "'nnz:'");
-    const long long nnz =
-        in.integer("nnz in [0, nzmax = " + std::to_string(nzmax) + "]", 0, std::min(nzmax, max_entries));
+    const long long nnz = in.integer("nnz in [0, " + std::to_string(std::min(nzmax, max_entries)) +
+                                         "] (at most nzmax and bounded by the file size)",
+                                     0, std::min(nzmax, max_entries));
     for (long long p = 0; p < nnz; ++p) {
       const auto which = [&](const char* part) {
         return std::string(part) + " of triplet entry " + std::to_string(p) + " in [0, " + str(n - 1) + "]";
@@ -292,8 +294,10 @@ inline void read_csparse(fc2d_tokens& in, std::size_t n, std::vector<solver::blo
   in.literal("nzmax:", "'nzmax:'");
   const long long nzmax = in.integer("nzmax >= 0", 0, std::numeric_limits<long long>::max());
   in.literal("nnz:", "'nnz:'");
-  const long long nnz = in.integer("'<nnz>,' with nnz in [0, nzmax = " + std::to_string(nzmax) + "]", 0,
-                                   std::min(nzmax, max_entries), ",");
+  const long long nnz =
+      in.integer("'<nnz>,' with nnz in [0, " + std::to_string(std::min(nzmax, max_entries)) +
+                     "] (at most nzmax and bounded by the file size)",
+                 0, std::min(nzmax, max_entries), ",");
   in.literal("1-norm:", "'1-norm:'");
   {
     const auto t = in.expect("the 1-norm");
