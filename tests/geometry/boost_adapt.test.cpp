@@ -82,7 +82,7 @@ TEST_SUITE("geometry/boost_adapt") {
     // Agreement with convex_polygon::contains on random points well off the boundary.
     cdbcm::rng g(11);
     for (int k = 0; k < 200; ++k) {
-      const auto p = cdbcm::geometry::testing::random_polygon(g, 1e-3, 1.0, 1.0);
+      const auto p = cdbcm::geometry::testing::random_polygon(g, 1e-3, 1.0);
       const double size = p.bounding_box().extent().maxCoeff();
       for (int m = 0; m < 20; ++m) {
         const vec2 q = cdbcm::geometry::testing::in_disk(g, p.centroid(), size);
@@ -106,7 +106,7 @@ TEST_SUITE("geometry/boost_adapt") {
   TEST_CASE("to_ring and from_ring round-trip") {
     cdbcm::rng g(5);
     for (int k = 0; k < 100; ++k) {
-      const auto p = cdbcm::geometry::testing::random_polygon(g, 1e-3, 1.0, 1.0);
+      const auto p = cdbcm::geometry::testing::random_polygon(g, 1e-3, 1.0);
       const ring r = cdbcm::geometry::to_ring(p);
       REQUIRE(r.size() == p.size());
       const auto q = cdbcm::geometry::from_ring(r);

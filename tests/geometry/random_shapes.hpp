@@ -40,12 +40,26 @@ inline convex_polygon random_hull(rng& g, const vec2& center, double size, int m
   }
 }
 
-/// A random hull whose size is log-uniform in [min_size, max_size] (m) and whose centre is at
-/// most max_offset (m) from the origin in each coordinate.
-inline convex_polygon random_polygon(rng& g, double min_size, double max_size, double max_offset) {
+/// A random hull whose size is log-uniform in [min_size, max_size] (m), centred in a random
+/// direction at a distance of up to max_offset sizes from the origin (log-uniform from 1e-2).
+/// The default, 300 sizes, is a 0.5 mm cell 0.15 m from a drum's axis. Coordinates that far out
+/// carry rounding of eps * offset, which is what limits relative accuracies to ~eps * offset / size.
+inline convex_polygon random_polygon(rng& g, double min_size, double max_size, double max_offset = 300) {
   const double size = log_uniform(g, min_size, max_size);
-  const vec2 center(g.uniform(-max_offset, max_offset), g.uniform(-max_offset, max_offset));
-  return random_hull(g, center, size);
+  const double offset = size * log_uniform(g, 1e-2, max_offset);
+  const double phi = g.uniform(0, 2 * std::numbers::pi);
+  return random_hull(g, offset * vec2(std::cos(phi), std::sin(phi)), size);
+}
+
+/// random_polygon, redrawn until its area is at least a tenth of its squared size (bounding-box
+/// side), like a Voronoi cell: relative area errors of order eps |x| perimeter / area then stay
+/// within 40 eps |x| / size.
+inline convex_polygon random_fat_polygon(rng& g, double min_size, double max_size, double max_offset = 300) {
+  for (;;) {
+    auto p = random_polygon(g, min_size, max_size, max_offset);
+    const double size = p.bounding_box().extent().maxCoeff();
+    if (p.area() >= 0.1 * size * size) return p;
+  }
 }
 
 }  // namespace cdbcm::geometry::testing

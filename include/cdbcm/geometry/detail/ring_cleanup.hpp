@@ -38,31 +38,39 @@ inline bool is_flat_turn(const vec2& prev, const vec2& cur, const vec2& next, bo
 
 /// Welds consecutive vertices (cyclically) closer than weld_distance (m), keeping the first of
 /// each cluster, and removes flat turns, repeating until neither applies: removing a backtracking
-/// vertex can bring its neighbours together, and welding can flatten a turn. Never allocates.
-inline void clean_ring(std::vector<vec2>& v, double weld_distance, bool drop_reflex) {
+/// vertex can bring its neighbours together, and welding can flatten a turn. Works in place on
+/// v, whose first (returned) count vertices are the result; never allocates.
+inline std::size_t clean_loop(std::span<vec2> v, double weld_distance, bool drop_reflex) {
   const double weld2 = weld_distance * weld_distance;
+  std::size_t n = v.size();
   for (;;) {
     std::size_t m = 0;
-    for (std::size_t i = 0; i < v.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       if (m > 0 && (v[i] - v[m - 1]).squaredNorm() <= weld2) continue;
       v[m++] = v[i];
     }
     while (m > 1 && (v[m - 1] - v[0]).squaredNorm() <= weld2) --m;
-    v.resize(m);
-    if (v.size() < 3) return;  // the caller decides what an unusable remainder means
+    n = m;
+    if (n < 3) return n;  // the caller decides what an unusable remainder means
 
     bool removed = false;
-    for (std::size_t i = 0; i < v.size() && v.size() >= 3;) {
-      const std::size_t n = v.size();
+    for (std::size_t i = 0; i < n && n >= 3;) {
       if (is_flat_turn(v[(i + n - 1) % n], v[i], v[(i + 1) % n], drop_reflex)) {
-        v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
+        std::copy(v.begin() + static_cast<std::ptrdiff_t>(i + 1), v.begin() + static_cast<std::ptrdiff_t>(n),
+                  v.begin() + static_cast<std::ptrdiff_t>(i));
+        --n;
         removed = true;
       } else {
         ++i;
       }
     }
-    if (!removed) return;
+    if (!removed) return n;
   }
+}
+
+/// clean_loop on a whole vector, resized to the result.
+inline void clean_ring(std::vector<vec2>& v, double weld_distance, bool drop_reflex) {
+  v.resize(clean_loop(v, weld_distance, drop_reflex));
 }
 
 /// Twice the signed area of the loop (m^2), summed about its first vertex like convex_polygon does.
@@ -72,15 +80,19 @@ inline double twice_signed_area(std::span<const vec2> v) {
   return twice;
 }
 
+/// True if the counter-clockwise loop is usable as a convex_polygon after clean_loop: at least 3
+/// vertices and an area above convex_polygon's zero-area threshold.
+inline bool has_positive_area(std::span<const vec2> v) {
+  if (v.size() < 3) return false;
+  const double scale = extent_of(v);
+  return 0.5 * twice_signed_area(v) > convex_polygon::relative_tolerance * scale * scale;
+}
+
 /// Cleans a counter-clockwise loop cut from a convex polygon and tells whether a valid convex
-/// polygon remains: at least 3 vertices and an area above convex_polygon's zero-area threshold.
-/// On false the loop is cleared.
+/// polygon remains; on false the loop is cleared.
 inline bool finish_convex_loop(std::vector<vec2>& v, double weld_distance) {
   clean_ring(v, weld_distance, /*drop_reflex=*/true);
-  if (v.size() >= 3) {
-    const double scale = extent_of(v);
-    if (0.5 * twice_signed_area(v) > convex_polygon::relative_tolerance * scale * scale) return true;
-  }
+  if (has_positive_area(v)) return true;
   v.clear();
   return false;
 }
