@@ -18,34 +18,34 @@
 #include "cdbcm/solver/sweep/shuffled.hpp"
 #include "delassus_test_problems.hpp"
 
-// Counts every allocation of the test binary, to show that sweeps allocate nothing. The
-// replacements pair malloc with free; kept out of line so that GCC's new/delete matching,
-// which cannot see through them, does not flag inlined uses.
+// Counts every allocation of the test binary, to show that sweeps allocate nothing. Every
+// unaligned form is replaced, since sanitizers check that each pointer goes back to the
+// family that made it, and all pair malloc with free; they stay out of line so that GCC's
+// new/delete matching, which cannot see through them, does not flag inlined uses.
 namespace {
 std::atomic<long> allocations{0};
 }
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+// clang-format off
 [[gnu::noinline]] void* operator new(std::size_t size) {
   ++allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-[[gnu::noinline]] void* operator new[](std::size_t size) {
-  return operator new(size);
+[[gnu::noinline]] void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  ++allocations;
+  return std::malloc(size == 0 ? 1 : size);
 }
-[[gnu::noinline]] void operator delete(void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
+[[gnu::noinline]] void* operator new[](std::size_t size) { return operator new(size); }
+[[gnu::noinline]] void* operator new[](std::size_t size, const std::nothrow_t& t) noexcept { return operator new(size, t); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+// clang-format on
 #pragma GCC diagnostic pop
 
 using cdbcm::input_error;
