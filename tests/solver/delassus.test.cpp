@@ -82,5 +82,8 @@ TEST_SUITE("solver/delassus") {
     p.mu = {0.3};
     p.q = {{0, std::nan("")}};
     CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("delassus_problem.q[0].n"), input_error);
+    p.q = {{0, -1}};
+    p.W = delassus_matrix::from_entries(1, {{0, 0, {1, 0, std::nan(""), 1}}});
+    CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("delassus_problem.W block (0, 0)"), input_error);
   }
 }

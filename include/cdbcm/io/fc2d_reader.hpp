@@ -399,6 +399,9 @@ inline fc2d_file parse_fc2d(std::string_view text, std::string source) {
 
 /// Reads an FC2D file. Messages name the file as given; fc2d_file::name is its stem.
 inline fc2d_file read_fc2d(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw input_error(path.string(), "is a directory, not an FC2D file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw input_error(path.string(), "cannot open the file");
   std::ostringstream text;

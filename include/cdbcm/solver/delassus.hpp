@@ -14,6 +14,7 @@
 // the FC2D slider-crank files), so each block keeps both off-diagonal terms.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -161,10 +162,15 @@ struct delassus_problem {
       require_finite("delassus_problem.q[" + std::to_string(c) + "].n", q[c].n);
       require_non_negative("delassus_problem.mu[" + std::to_string(c) + "]", mu[c]);
     }
-    for (std::size_t k = 0; k < W.block_count(); ++k) {
-      const block2& b = W.blocks()[k];
-      for (const double v : {b.tt, b.tn, b.nt, b.nn}) require_finite("delassus_problem.W block value", v);
-    }
+    for (std::size_t c = 0; c < W.contacts(); ++c)
+      for (std::uint32_t k = W.row_begin(c); k < W.row_end(c); ++k) {
+        const block2& b = W.blocks()[k];
+        for (const double v : {b.tt, b.tn, b.nt, b.nn})
+          if (!std::isfinite(v))
+            require_finite("delassus_problem.W block (" + std::to_string(c) + ", " +
+                               std::to_string(W.columns()[k]) + ")",
+                           v);
+      }
   }
 };
 
