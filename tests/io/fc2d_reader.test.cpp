@@ -351,6 +351,7 @@ TEST_SUITE("io/fc2d_reader") {
   TEST_CASE("a missing file is an input error naming it") {
     CHECK_THROWS_WITH_AS(read_fc2d(data_dir / "no_such_file.dat"), doctest::Contains("no_such_file.dat"),
                          input_error);
+    CHECK_THROWS_WITH_AS(read_fc2d(data_dir), doctest::Contains("is a directory"), input_error);
   }
 
   TEST_CASE("random byte mutations give a problem or an input error, never anything else") {
