@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -13,6 +15,22 @@ using cdbcm::contact::body_pair;
 using cdbcm::contact::broad_phase;
 using cdbcm::contact::verlet_list;
 using cdbcm::geometry::vec2;
+
+// Counts every allocation of this test binary, to check that rebuilds reuse their buffers.
+namespace {
+std::size_t allocations = 0;
+}
+void* operator new(std::size_t size) {
+  ++allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace {
 
@@ -127,6 +145,24 @@ TEST_SUITE("contact/broad_phase") {
     auto expected = brute_force(s, 0.2);
     std::erase_if(expected, [](const body_pair& p) { return (p.first + p.second) % 3 == 0; });
     CHECK(bp.find_pairs(s.centres, s.radii, 0.2) == expected);
+  }
+
+  TEST_CASE("no allocation once the buffers have grown: rebuilds and kept updates") {
+    cdbcm::rng g(12);
+    scene s = random_scene(g, 2000, 20);
+    broad_phase bp;
+    // Warm-up at both search distances: the larger one has more pairs, the smaller one more cells.
+    bp.find_pairs(s.centres, s.radii, 0.3);
+    bp.find_pairs(s.centres, s.radii, 0.2);
+    verlet_list list(0.1, 0.2);
+    list.update(s.centres, s.radii);
+    const std::size_t before = allocations;
+    bp.find_pairs(s.centres, s.radii, 0.3);
+    bp.find_pairs(s.centres, s.radii, 0.2);
+    CHECK_FALSE(list.update(s.centres, s.radii));
+    list.request_rebuild();
+    CHECK(list.update(s.centres, s.radii));
+    CHECK(allocations == before);
   }
 
   TEST_CASE("invalid input is rejected with the field named") {

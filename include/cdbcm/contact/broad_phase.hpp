@@ -6,9 +6,10 @@
 //
 // The scene is bidisperse in size (cells R ~ 0.4 mm, balls R ~ 7.5 mm, 20x larger), so a single grid
 // sized for the largest body would put hundreds of cells in each box. Instead:
-//  - "small" bodies, R <= R_s = large_radius_factor x (median radius), go into a uniform grid of cell
-//    size h >= 2 R_s + d, so every small/small pair within reach lies in the same or an adjacent cell;
-//  - each "large" body (R > R_s) queries the grid cells within R + R_s + d of its centre;
+//  - "small" bodies, R <= large_radius_factor x (median radius), go into a uniform grid of cell size
+//    h >= 2 R_s + d, R_s the largest small radius, so that every small/small pair within reach lies in
+//    the same or an adjacent cell;
+//  - each "large" body queries the grid cells within R + R_s + d of its centre;
 //  - large/large pairs come from a sort-and-sweep along x, so many large bodies stay cheap too.
 // The grid is a counting sort of bodies by cell (CSR arrays), built in O(N), and the pairs are put in
 // lexicographic (i, j) order by a counting sort on i, so the output is deterministic and the whole
@@ -86,7 +87,7 @@ class broad_phase {
   std::size_t large_count() const { return large_.size(); }
   /// Grid cell size of the last call (m).
   double cell_size() const { return cell_; }
-  /// Radius up to which a body counted as small in the last call (m).
+  /// Largest radius of the bodies counted as small in the last call (m).
   double small_radius() const { return small_radius_; }
   /// Candidate pairs whose distance was tested in the last call (a measure of the work done).
   std::size_t tests() const { return tests_; }
@@ -122,19 +123,24 @@ class broad_phase {
     sorted_radii_.assign(radii_.begin(), radii_.end());
     auto mid = sorted_radii_.begin() + static_cast<std::ptrdiff_t>(n / 2);
     std::nth_element(sorted_radii_.begin(), mid, sorted_radii_.end());
-    small_radius_ = settings_.large_radius_factor * *mid;
-    if (!(2 * small_radius_ + distance_ > 0)) {
-      // Point-like bodies with d = 0: size the grid on the largest body instead (which may be 0 too).
-      small_radius_ = *std::max_element(radii_.begin(), radii_.end());
+    const double limit = settings_.large_radius_factor * *mid;
+    // The grid is sized on the largest small body, not on the limit: the cells are as tight as the
+    // classification allows.
+    small_radius_ = 0;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      if (radii_[k] > limit) {
+        large_.push_back(k);
+      } else {
+        small_.push_back(k);
+        small_radius_ = std::max(small_radius_, radii_[k]);
+      }
     }
-    for (std::uint32_t k = 0; k < n; ++k) (radii_[k] > small_radius_ ? large_ : small_).push_back(k);
   }
 
   void build_grid() {
     // The margin keeps a pair closer than 2 R_s + d in adjacent cells despite round-off in x / h.
     cell_ = (2 * small_radius_ + distance_) * (1 + 1e-9);
     cell_start_.clear();
-    cell_bodies_.clear();
     nx_ = ny_ = 0;
     if (small_.empty()) return;
     geometry::vec2 lo = centres_[small_[0]], hi = lo;
@@ -167,10 +173,18 @@ class broad_phase {
       ++cell_start_[cell_of_[s] + 1];
     }
     for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
-    cell_bodies_.resize(small_.size());
+    // Bodies are copied into cell order (positions, radii, ids side by side), so that a cell and its
+    // neighbours are contiguous in memory whatever the body numbering.
+    slot_position_.resize(small_.size());
+    slot_radius_.resize(small_.size());
+    slot_id_.resize(small_.size());
     fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    // Bodies enter each cell in increasing index order: the traversal below is then deterministic.
-    for (std::size_t s = 0; s < small_.size(); ++s) cell_bodies_[fill_[cell_of_[s]]++] = small_[s];
+    for (std::size_t s = 0; s < small_.size(); ++s) {
+      const std::uint32_t slot = fill_[cell_of_[s]]++;
+      slot_position_[slot] = centres_[small_[s]];
+      slot_radius_[slot] = radii_[small_[s]];
+      slot_id_[slot] = small_[s];
+    }
   }
 
   std::size_t cell_x(double x) const { return clamp_cell((x - origin_.x()) / cell_, nx_); }
@@ -181,13 +195,20 @@ class broad_phase {
     return c >= top ? count - 1 : static_cast<std::size_t>(c);
   }
 
-  void test(std::uint32_t i, std::uint32_t j) {
-    ++tests_;
-    const double reach = radii_[i] + radii_[j] + distance_;
-    if (!((centres_[i] - centres_[j]).squaredNorm() < reach * reach)) return;
+  void emit(std::uint32_t i, std::uint32_t j) {
     const body_pair p = i < j ? body_pair{i, j} : body_pair{j, i};
     if (filter_ && !filter_(p.first, p.second)) return;
     raw_.push_back(p);
+  }
+
+  /// Tests body (x, r, id) against the grid slots [begin, end).
+  void test_slots(const geometry::vec2& x, double r, std::uint32_t id, std::uint32_t begin,
+                  std::uint32_t end) {
+    tests_ += end - begin;
+    for (std::uint32_t q = begin; q < end; ++q) {
+      const double reach = r + slot_radius_[q] + distance_;
+      if ((x - slot_position_[q]).squaredNorm() < reach * reach) emit(id, slot_id_[q]);
+    }
   }
 
   void small_small_pairs() {
@@ -197,16 +218,17 @@ class broad_phase {
       for (std::size_t cx = 0; cx < nx_; ++cx) {
         const std::size_t c = cy * nx_ + cx;
         const std::uint32_t begin = cell_start_[c], end = cell_start_[c + 1];
+        if (begin == end) continue;
         for (std::uint32_t p = begin; p < end; ++p)
-          for (std::uint32_t q = p + 1; q < end; ++q) test(cell_bodies_[p], cell_bodies_[q]);
+          test_slots(slot_position_[p], slot_radius_[p], slot_id_[p], p + 1, end);
         for (const auto& o : offsets) {
           const auto ox = static_cast<std::ptrdiff_t>(cx) + o[0], oy = static_cast<std::ptrdiff_t>(cy) + o[1];
           if (ox < 0 || ox >= static_cast<std::ptrdiff_t>(nx_) || oy >= static_cast<std::ptrdiff_t>(ny_))
             continue;
           const auto d = static_cast<std::size_t>(oy) * nx_ + static_cast<std::size_t>(ox);
+          if (cell_start_[d] == cell_start_[d + 1]) continue;
           for (std::uint32_t p = begin; p < end; ++p)
-            for (std::uint32_t q = cell_start_[d]; q < cell_start_[d + 1]; ++q)
-              test(cell_bodies_[p], cell_bodies_[q]);
+            test_slots(slot_position_[p], slot_radius_[p], slot_id_[p], cell_start_[d], cell_start_[d + 1]);
         }
       }
     }
@@ -225,15 +247,15 @@ class broad_phase {
       const std::size_t x0 = clamp_cell(lo.x(), nx_), x1 = clamp_cell(hi.x(), nx_);
       const std::size_t y0 = clamp_cell(lo.y(), ny_), y1 = clamp_cell(hi.y(), ny_);
       for (std::size_t cy = y0; cy <= y1; ++cy) {
+        // Skip the cells of the square that the disc of radius `reach` does not touch.
+        const double by = origin_.y() + static_cast<double>(cy) * cell_;
+        const double dy = std::max({by - x.y(), 0.0, x.y() - by - cell_});
         for (std::size_t cx = x0; cx <= x1; ++cx) {
-          // Skip the cells of the square that the disc of radius `reach` does not touch.
           const double bx = origin_.x() + static_cast<double>(cx) * cell_;
-          const double by = origin_.y() + static_cast<double>(cy) * cell_;
           const double dx = std::max({bx - x.x(), 0.0, x.x() - bx - cell_});
-          const double dy = std::max({by - x.y(), 0.0, x.y() - by - cell_});
           if (dx * dx + dy * dy >= reach * reach) continue;
           const std::size_t c = cy * nx_ + cx;
-          for (std::uint32_t q = cell_start_[c]; q < cell_start_[c + 1]; ++q) test(l, cell_bodies_[q]);
+          test_slots(x, radii_[l], l, cell_start_[c], cell_start_[c + 1]);
         }
       }
     }
@@ -251,7 +273,12 @@ class broad_phase {
     for (std::size_t p = 0; p < sweep_.size(); ++p) {
       const std::uint32_t i = sweep_[p];
       const double right = centres_[i].x() + radii_[i] + distance_;
-      for (std::size_t q = p + 1; q < sweep_.size() && left(sweep_[q]) < right; ++q) test(i, sweep_[q]);
+      for (std::size_t q = p + 1; q < sweep_.size() && left(sweep_[q]) < right; ++q) {
+        ++tests_;
+        const std::uint32_t j = sweep_[q];
+        const double reach = radii_[i] + radii_[j] + distance_;
+        if ((centres_[i] - centres_[j]).squaredNorm() < reach * reach) emit(i, j);
+      }
     }
   }
 
@@ -281,7 +308,10 @@ class broad_phase {
   double small_radius_ = 0, cell_ = 0;
   geometry::vec2 origin_{0, 0};
   std::size_t nx_ = 0, ny_ = 0;
-  std::vector<std::uint32_t> cell_of_, cell_start_, cell_bodies_, fill_, offsets_;
+  std::vector<std::uint32_t> cell_of_, cell_start_, fill_, offsets_;
+  std::vector<geometry::vec2> slot_position_;
+  std::vector<double> slot_radius_;
+  std::vector<std::uint32_t> slot_id_;
   std::size_t tests_ = 0;
 
   std::vector<body_pair> raw_, pairs_;

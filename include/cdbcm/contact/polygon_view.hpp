@@ -2,8 +2,8 @@
 // A non-owning, world-space view of a convex polygon as the narrow phases read it: counter-clockwise
 // vertices p_k and the outward unit normal n_k of every edge k (from p_k to p_{k+1}), so that
 // n_k = (e_y, -e_x)/|e| with e = p_{k+1} - p_k, and the edge direction is z x n_k (physics.md §0).
-// Normals are passed in rather than recomputed because the body store rotates body-frame normals
-// once per step, which is cheaper and exactly consistent between all pairs touching the body.
+// Normals are passed in rather than recomputed per pair: the body store computes them once per body
+// and step, and every pair touching that body then sees exactly the same normals.
 
 #include <cmath>
 #include <cstddef>
