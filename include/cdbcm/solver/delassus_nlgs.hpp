@@ -16,11 +16,13 @@
 //   row_recompute: b_c from block row c of W at each visit (reads the row, writes r_c);
 //   incremental:   keeps u = W r + q and, after each visit, u += W_{.c} dr_c (walks block
 //                  column c of a column-major copy of W).
-// incremental is the default: on fc2d_granularflowonwall_02020_00213 it is 15-20 % faster
-// (16 vs 19.7 ms forward, 41 vs 49.5 ms shuffled), because an open contact whose impulse stays
-// zero costs no update at all, and u_c is read in place instead of gathering every r_d of the
-// row (benchmarks/solver/fc2d_nlgs.bench.cpp). Nothing is allocated once the solver is built.
+// incremental is the default: on fc2d_granularflowonwall_02020_00213 a sweep costs 9.5 vs
+// 12.1 ns per contact visit in forward order and 21 vs 24 ns shuffled (CPU time,
+// benchmarks/solver/fc2d_nlgs.bench.cpp), because an open contact whose impulse stays zero
+// costs no update at all and u_c is read in place instead of gathering every r_d of the row.
+// Nothing is allocated once the solver is built.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
