@@ -3,6 +3,8 @@
 # target itself carries no compile flags.
 add_library(cdbcm_dev INTERFACE)
 target_link_libraries(cdbcm_dev INTERFACE cdbcm::cdbcm)
+# Scene builders shared by tests, benchmarks and examples; not installed.
+target_include_directories(cdbcm_dev INTERFACE ${PROJECT_SOURCE_DIR}/scenarios)
 target_compile_options(cdbcm_dev INTERFACE
   -Wall -Wextra -Wpedantic
   # Bitwise-reproducible trajectories: no fused multiply-add contraction.

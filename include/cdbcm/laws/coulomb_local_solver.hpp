@@ -23,8 +23,8 @@ namespace cdbcm::laws {
 /// Projection of (x_t, x_n) on the cone |x_t| <= mu x_n.
 inline impulse2 project_on_coulomb_cone(impulse2 x, double mu) {
   const double abs_t = std::abs(x.t);
-  if (abs_t <= mu * x.n) return x;          // inside
-  if (mu * abs_t <= -x.n) return {0, 0};    // inside the polar cone
+  if (x.n >= 0 && abs_t <= mu * x.n) return x;  // inside
+  if (mu * abs_t <= -x.n) return {0, 0};        // inside the polar cone
   const double n = (mu * abs_t + x.n) / (1 + mu * mu);
   return {std::copysign(mu * n, x.t), n};
 }
@@ -49,7 +49,8 @@ inline local_solution solve_coulomb_local(double w_tt, double w_tn, double w_nn,
     if (r_n < 0) continue;
     const double r_t = s * mu * r_n;
     const double w_t = w_tt * r_t + w_tn * r_n + b_t;
-    if (s * w_t <= 0) return {{r_t, r_n}, s > 0 ? contact_status::slide_positive : contact_status::slide_negative};
+    if (s * w_t <= 0)
+      return {{r_t, r_n}, s > 0 ? contact_status::slide_positive : contact_status::slide_negative};
   }
 
   // Guard: projected fixed point R <- proj_K(R - rho (W R + b)) with rho = 1 / max eigenvalue.
@@ -62,10 +63,10 @@ inline local_solution solve_coulomb_local(double w_tt, double w_tn, double w_nn,
     // De Saxce's modified velocity makes the fixed point the Coulomb solution.
     r = project_on_coulomb_cone({r.t - rho * u_t, r.n - rho * (u_n + mu * std::abs(u_t))}, mu);
   }
-  const contact_status status = r.n <= 0                         ? contact_status::open
+  const contact_status status = r.n <= 0                                 ? contact_status::open
                                 : std::abs(r.t) < mu * r.n * (1 - 1e-12) ? contact_status::stick
-                                : r.t > 0                        ? contact_status::slide_positive
-                                                                 : contact_status::slide_negative;
+                                : r.t > 0                                ? contact_status::slide_positive
+                                                                         : contact_status::slide_negative;
   return {r, status};
 }
 

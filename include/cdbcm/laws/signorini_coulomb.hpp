@@ -1,12 +1,22 @@
 #pragma once
-// Frictional contact: Signorini + Coulomb on the restitution-weighted velocity, with the
-// velocity-gap activity rule of Contact Dynamics (LMGC90's RST_CLB).
+// Frictional contact: Signorini + Coulomb on the restitution-weighted velocity.
 //
-//   active  iff  g_m <= 0 (gap at the intermediate configuration; an open contact carries no force)
 //   w = u+ + E u-        (E u- from the restitution rule; zero for the default e = 0)
-//   0 <= R_n _|_ w_n >= 0,  |R_t| <= mu R_n,  sliding opposes w_t.
+//   0 <= R_n _|_ w~_n >= 0,  |R_t| <= mu R_n,  sliding opposes w_t.
 // If the point closes and sticks, u+ = -E u-: the classical restitution coefficients.
+//
+// Which points take part, and what happens at a positive gap g_m (at the intermediate
+// configuration), is the gap rule:
+//  - gap_rule::velocity (LMGC90's RST_CLB): active iff g_m <= 0, and w~ = w. An approaching
+//    point is caught one step late, after penetrating by up to (1 - theta) h |u_n|.
+//  - gap_rule::predictive (default; LMGC90's IQS_CLB where restitution is off): every detected
+//    point is active; at g_m > 0 the condition is on w~_n = u_n+ + g_m / (theta h), so the
+//    end-of-step gap g_m + theta h u_n+ stays >= 0 and the point is caught exactly when it
+//    closes; at g_m <= 0 it is the velocity rule, so an overlap is never pushed back (that
+//    would inject energy). A true impact with restitution (E u- != 0) needs the velocity rule
+//    to bounce, so such a point still waits for g_m <= 0.
 
+#include <cstdint>
 #include <string_view>
 
 #include "cdbcm/error.hpp"
@@ -15,17 +25,33 @@
 
 namespace cdbcm::laws {
 
+enum class gap_rule : std::uint8_t { predictive, velocity };
+
+namespace detail {
+inline bool unilateral_active(const local_problem& p, gap_rule rule) {
+  if (p.gap <= 0) return true;
+  return rule == gap_rule::predictive && p.restitution_shift.n == 0 && p.restitution_shift.t == 0;
+}
+/// The normal velocity the complementarity acts on, w~_n, minus the part W R.
+inline double unilateral_normal_shift(const local_problem& p) {
+  return p.gap > 0 ? p.gap / p.time_step : p.restitution_shift.n;
+}
+}  // namespace detail
+
 struct signorini_coulomb {
   static constexpr std::string_view name = "signorini_coulomb";
   struct point_state {};
 
   double mu = 0.4;  ///< Coulomb friction coefficient (dimensionless, >= 0); 0.4 in the paper
+  gap_rule rule = gap_rule::predictive;  ///< activity and positive-gap treatment (see above)
 
-  bool is_active(const local_problem& p, const point_state&) const { return p.gap <= 0; }
+  bool is_active(const local_problem& p, const point_state&) const {
+    return detail::unilateral_active(p, rule);
+  }
 
   local_solution solve_local(const local_problem& p, const point_state&) const {
     return solve_coulomb_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + p.restitution_shift.t,
-                               p.b_n + p.restitution_shift.n, mu);
+                               p.b_n + detail::unilateral_normal_shift(p), mu);
   }
 
   void validate() const { require_non_negative("contact_law.mu", mu); }
@@ -37,11 +63,15 @@ struct frictionless {
   static constexpr std::string_view name = "frictionless";
   struct point_state {};
 
-  bool is_active(const local_problem& p, const point_state&) const { return p.gap <= 0; }
+  gap_rule rule = gap_rule::predictive;
+
+  bool is_active(const local_problem& p, const point_state&) const {
+    return detail::unilateral_active(p, rule);
+  }
 
   local_solution solve_local(const local_problem& p, const point_state&) const {
     return solve_coulomb_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + p.restitution_shift.t,
-                               p.b_n + p.restitution_shift.n, 0.0);
+                               p.b_n + detail::unilateral_normal_shift(p), 0.0);
   }
 
   void validate() const {}

@@ -1,0 +1,152 @@
+// 03_drum_flow: unbreakable pentagons (2-3 mm) in the paper's drum (15 cm, 50 rpm, mu = 0.4).
+// The charge is lifted by wall friction and settles into a cascading flow; the dynamic angle of
+// its free surface is measured from the major axis of the bed. Outputs in OUT_DIR:
+//   timeseries.csv  time, revolutions, dynamic angle, kinetic energy, contacts, solver iterations
+//   shapes.csv      body, vertex, local x, local y (body frame)
+//   bodies_NNN.csv  body, x, y, angle, vx, vy, omega at each snapshot
+// Usage: 03_drum_flow [--particles N] [--revolutions R] [--balls N] [--output-dir DIR]
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+
+#include "cdbcm/io/progress_bar.hpp"
+#include "cdbcm/simulation.hpp"
+#include "cdbcm_scenarios/drum_fill.hpp"
+
+namespace {
+double bed_angle_degrees(const cdbcm::body::body_store& b, std::size_t first, std::size_t last) {
+  using cdbcm::geometry::vec2;
+  vec2 mean(0, 0);
+  double total = 0;
+  for (std::size_t k = first; k < last; ++k) {
+    mean += b.area(k) * b.position(k);
+    total += b.area(k);
+  }
+  mean /= total;
+  cdbcm::geometry::mat2 cov = cdbcm::geometry::mat2::Zero();
+  for (std::size_t k = first; k < last; ++k) {
+    const vec2 d = b.position(k) - mean;
+    cov += b.area(k) * d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<cdbcm::geometry::mat2> eig(cov);
+  vec2 axis = eig.eigenvectors().col(1);
+  if (axis.x() < 0) axis = -axis;
+  return std::atan2(axis.y(), axis.x()) * 180 / std::numbers::pi;
+}
+
+void write_bodies(const std::filesystem::path& file, const cdbcm::body::body_store& b) {
+  const auto tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out.precision(17);
+    out << "body,x,y,angle,vx,vy,omega\n";
+    for (std::size_t k = 0; k < b.size(); ++k)
+      out << k << ',' << b.position(k).x() << ',' << b.position(k).y() << ',' << b.angle(k) << ','
+          << b.velocity(k).x() << ',' << b.velocity(k).y() << ',' << b.omega(k) << '\n';
+  }
+  std::filesystem::rename(tmp, file);  // a reader never sees a half-written snapshot
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  int particles = 500, balls = 0;
+  double revolutions = 2;
+  std::filesystem::path out = "out/03_drum_flow";
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    auto next = [&]() -> std::string {
+      if (k + 1 >= argc) {
+        std::fprintf(stderr, "03_drum_flow: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++k];
+    };
+    if (a == "--particles")
+      particles = std::stoi(next());
+    else if (a == "--balls")
+      balls = std::stoi(next());
+    else if (a == "--revolutions")
+      revolutions = std::stod(next());
+    else if (a == "--output-dir")
+      out = next();
+    else {
+      std::fprintf(stderr,
+                   "usage: 03_drum_flow [--particles N] [--balls N] [--revolutions R] [--output-dir DIR]\n");
+      return a == "--help" ? 0 : 2;
+    }
+  }
+  std::filesystem::create_directories(out);
+
+  cdbcm::simulation_parameters params;
+  params.time_step = 2e-4;
+  params.alert_distance = 1e-4;
+  params.verlet_skin = 2.5e-4;
+  params.solver.tolerance = 1e-4;
+  params.solver.max_iterations = 1000;
+  cdbcm::simulation<> sim(params, cdbcm::laws::signorini_coulomb{0.4});
+  cdbcm::scenarios::drum_fill_spec spec;
+  spec.particles = particles;
+  spec.balls = balls;
+  cdbcm::scenarios::fill_drum(sim, spec);
+  const auto& bodies = sim.bodies();
+  {
+    std::ofstream shapes(out / "shapes.csv");
+    shapes.precision(17);
+    shapes << "body,vertex,x,y,kind\n";
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      const auto v = bodies.local_vertices(b);
+      for (std::size_t k = 0; k < v.size(); ++k)
+        shapes << b << ',' << k << ',' << v[k].x() << ',' << v[k].y() << ','
+               << (b < std::size_t(balls) ? "ball" : "particle") << '\n';
+    }
+  }
+
+  const double period = 60.0 / spec.drum_rpm;
+  const auto steps = static_cast<long>(std::lround(revolutions * period / params.time_step));
+  const long samples = 200, snapshots = 20;
+  std::ofstream series(out / "timeseries.csv");
+  series << "# 03_drum_flow: " << particles << " pentagons, " << balls
+         << " balls, drum 0.15 m at 50 rpm, h = " << params.time_step << " s\n";
+  series << "time,revolutions,dynamic_angle_degrees,kinetic_energy,contacts,active_points,iterations,"
+            "converged\n";
+  cdbcm::io::progress_bar bar;
+  double angle_sum = 0;
+  int angle_count = 0, unconverged = 0;
+  for (long k = 1; k <= steps; ++k) {
+    const auto r = sim.step();
+    unconverged += r.solve.converged ? 0 : 1;
+    const double rev = sim.time() / period;
+    if (k % std::max(1L, steps / samples) == 0) {
+      const double angle = bed_angle_degrees(bodies, balls, bodies.size());
+      if (rev >= 1.0) {
+        angle_sum += angle;
+        ++angle_count;
+      }
+      series << sim.time() << ',' << rev << ',' << angle << ',' << sim.kinetic_energy() << ',' << r.contacts
+             << ',' << r.solve.active_points << ',' << r.solve.iterations << ','
+             << (r.solve.converged ? 1 : 0) << '\n';
+    }
+    if (k % std::max(1L, steps / snapshots) == 0) {
+      char name[32];
+      std::snprintf(name, sizeof name, "bodies_%03ld.csv", k / std::max(1L, steps / snapshots));
+      write_bodies(out / name, bodies);
+    }
+    char status[128];
+    std::snprintf(status, sizeof status, "rev %.2f/%.2f  t = %.3f s  %.0f steps/s", rev, revolutions,
+                  sim.time(), k / std::max(1e-9, bar.elapsed_seconds()));
+    bar.update(static_cast<double>(k) / steps, status);
+  }
+  bar.finish("done");
+  std::printf("%d pentagons, %d balls, %.2f revolutions in %.1f s of wall time\n", particles, balls,
+              revolutions, bar.elapsed_seconds());
+  if (angle_count > 0)
+    std::printf("dynamic angle of the free surface (after the first revolution): %.1f degrees\n",
+                angle_sum / angle_count);
+  std::printf("steps whose solver hit the iteration cap: %d of %ld\n", unconverged, steps);
+  std::printf("outputs in %s\n", out.c_str());
+}

@@ -1,0 +1,422 @@
+#pragma once
+// The composed Contact Dynamics simulator of rigid convex polygons: simulation<Config>.
+//
+// One step of the Moreau-Jean theta scheme (docs/theory.md, "Time stepping"), h the step:
+//   1. free velocity        v_free = v- + h g                          (dynamic bodies)
+//   2. intermediate config  q_m = q- + (1 - theta) h v-                 detection happens here
+//   3. detection            Verlet list (search distance alert + skin) and narrow phase
+//   4. prepare              frames, lever arms, W blocks, u-, restitution shifts, activity,
+//                           warm start from the previous step's impulses by contact identity
+//   5. solve                nonlinear Gauss-Seidel (solver/nlgs.hpp) with the config's law,
+//                           restitution rule and sweep order
+//   6. positions            q+ = q_m + theta h v+
+// Contacts with a positive predicted gap carry no force (the velocity-gap rule of the law).
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "cdbcm/body/body_store.hpp"
+#include "cdbcm/body/walls.hpp"
+#include "cdbcm/config.hpp"
+#include "cdbcm/contact/broad_phase.hpp"
+#include "cdbcm/contact/contact_point.hpp"
+#include "cdbcm/contact/polygon_drum.hpp"
+#include "cdbcm/contact/polygon_half_plane.hpp"
+#include "cdbcm/contact/polygon_polygon.hpp"
+#include "cdbcm/error.hpp"
+#include "cdbcm/random.hpp"
+#include "cdbcm/solver/contact_row.hpp"
+#include "cdbcm/solver/nlgs.hpp"
+#include "cdbcm/solver/parameters.hpp"
+#include "cdbcm/solver/warm_start.hpp"
+
+namespace cdbcm {
+
+struct simulation_parameters {
+  double time_step = 1e-5;           ///< h (s), > 0
+  double theta = 0.5;                ///< theta of the Moreau-Jean scheme, in [0.5, 1]
+  geometry::vec2 gravity{0, -9.81};  ///< m/s^2
+  double alert_distance = 5e-5;      ///< points with a gap below it are kept (m), >= 0
+  double verlet_skin = 1.25e-4;      ///< extra broad-phase margin (m), >= 0
+  std::uint64_t seed = 0;            ///< seeds the sweep order (and nothing else here)
+  solver::solver_parameters solver;
+
+  void validate() const {
+    require_positive("time_step", time_step);
+    require_in_range("theta", theta, 0.5, 1.0);
+    require_finite("gravity.x", gravity.x());
+    require_finite("gravity.y", gravity.y());
+    require_non_negative("alert_distance", alert_distance);
+    require_non_negative("verlet_skin", verlet_skin);
+    solver.validate();
+  }
+};
+
+/// Where a contact point comes from; used to split observables by contact class.
+enum class contact_source : std::uint8_t { body_body, drum, plane };
+
+struct contact_info {
+  solver::contact_key key;
+  contact_source source = contact_source::body_body;
+  std::uint32_t wall = 0;         ///< index of the drum or plane for wall contacts
+  geometry::vec2 position{0, 0};  ///< x_c at the intermediate configuration (m)
+};
+
+struct step_report {
+  std::uint64_t step = 0;      ///< index of the step just done (0-based)
+  double time = 0;             ///< simulated time at the end of the step (s)
+  std::uint32_t contacts = 0;  ///< points found by the narrow phase
+  bool neighbour_list_rebuilt = false;
+  solver::solve_report solve;
+  // Energy budget of the step (J/m), exact for theta = 1/2: the change of kinetic plus potential
+  // energy equals contact_work + wall_work.
+  double contact_work =
+      0;  ///< sum of R.(u+ + u-)/2 over the points: minus the dissipation, <= 0 when dissipative
+  double wall_work = 0;  ///< work of the driven walls, sum of R.(v_wall at x_c)
+  /// Active points that were already separating at the start of the step (u_n- > 0) and carried
+  /// a compressive impulse: the theta scheme may credit them a small O(h) positive work.
+  std::uint32_t separating_points = 0;
+  // Wall-clock time spent in each stage (s), for profiling and the benchmarks' counters.
+  double detection_seconds = 0, prepare_seconds = 0, solve_seconds = 0;
+};
+
+template <SimulatorConfig Config = default_config>
+class simulation {
+ public:
+  using config = Config;
+  using law_type = typename Config::contact_law;
+  using restitution_type = typename Config::restitution;
+  using sweep_type = typename Config::sweep_order;
+  using point_state = typename law_type::point_state;
+
+  explicit simulation(const simulation_parameters& params = {}, const law_type& law = {},
+                      const restitution_type& restitution = {}, const sweep_type& sweep = {})
+      : params_(params), law_(law), restitution_(restitution), sweep_(sweep) {
+    params_.validate();
+    law_.validate();
+    restitution_.validate();
+  }
+
+  // --- scene ---------------------------------------------------------------------------------
+  /// A dynamic body: outline in world coordinates, density (kg/m^3), velocity (m/s), omega (rad/s).
+  body::body_index add_body(const geometry::convex_polygon& shape, double density,
+                            const geometry::vec2& velocity = {0, 0}, double omega = 0) {
+    return bodies_.add(shape, density, body::motion::dynamic, velocity, omega);
+  }
+  /// A body that moves at a prescribed constant velocity whatever the contacts do.
+  body::body_index add_kinematic_body(const geometry::convex_polygon& shape, const geometry::vec2& velocity,
+                                      double omega = 0) {
+    return bodies_.add(shape, 1.0, body::motion::kinematic, velocity, omega);
+  }
+  std::size_t add_drum(const body::drum_wall& drum) {
+    drum.validate();
+    drums_.push_back(drum);
+    return drums_.size() - 1;
+  }
+  std::size_t add_plane(const body::plane_wall& plane) {
+    plane.validate();
+    planes_.push_back(plane);
+    return planes_.size() - 1;
+  }
+
+  body::body_store& bodies() { return bodies_; }
+  const body::body_store& bodies() const { return bodies_; }
+  std::span<body::drum_wall> drums() { return drums_; }
+  std::span<body::plane_wall> planes() { return planes_; }
+  const simulation_parameters& parameters() const { return params_; }
+  const law_type& law() const { return law_; }
+  const restitution_type& restitution() const { return restitution_; }
+
+  double time() const { return time_; }
+  std::uint64_t step_count() const { return step_; }
+
+  // --- last step's contacts (at its intermediate configuration) ------------------------------
+  std::span<const solver::contact_row> contacts() const { return rows_; }
+  std::span<const contact_info> contact_infos() const { return infos_; }
+  std::span<const laws::contact_status> contact_statuses() const { return status_; }
+
+  // --- energies (J/m) ------------------------------------------------------------------------
+  double kinetic_energy() const {
+    double e = 0;
+    for (body::body_index b = 0; b < bodies_.size(); ++b) {
+      if (!bodies_.is_dynamic(b)) continue;
+      e += 0.5 * bodies_.mass(b) * bodies_.velocity(b).squaredNorm() +
+           0.5 * bodies_.inertia(b) * bodies_.omega(b) * bodies_.omega(b);
+    }
+    return e;
+  }
+  double potential_energy() const {
+    double e = 0;
+    for (body::body_index b = 0; b < bodies_.size(); ++b)
+      if (bodies_.is_dynamic(b)) e -= bodies_.mass(b) * params_.gravity.dot(bodies_.position(b));
+    return e;
+  }
+
+  // --- time stepping -------------------------------------------------------------------------
+  step_report step() {
+    const double h = params_.time_step, theta = params_.theta;
+    const std::size_t n = bodies_.size();
+    auto vel = bodies_.velocities();
+    ensure_ground_slot();
+
+    // 1-2. Free velocity and intermediate configuration.
+    velocity_minus_.assign(vel.begin(), vel.end());
+    q_mid_.resize(n);
+    phi_mid_.resize(n);
+    for (body::body_index b = 0; b < n; ++b) {
+      const auto& vm = velocity_minus_[b];
+      q_mid_[b] = bodies_.position(b) + (1 - theta) * h * geometry::vec2(vm.vx, vm.vy);
+      phi_mid_[b] = bodies_.angle(b) + (1 - theta) * h * vm.omega;
+      bodies_.update_world_geometry(b, q_mid_[b], phi_mid_[b]);
+      if (bodies_.is_dynamic(b)) {
+        vel[b].vx += h * params_.gravity.x();
+        vel[b].vy += h * params_.gravity.y();
+      }
+    }
+    for (auto& p : planes_) plane_mid_point_scratch(p, (1 - theta) * h);
+
+    // 3. Detection.
+    using clock = std::chrono::steady_clock;
+    const auto seconds = [](clock::time_point a, clock::time_point b) {
+      return std::chrono::duration<double>(b - a).count();
+    };
+    step_report report;
+    report.step = step_;
+    const auto t0 = clock::now();
+    report.neighbour_list_rebuilt = detect();
+    report.contacts = static_cast<std::uint32_t>(rows_.size());
+
+    // 4. Prepare frames, blocks, shifts, activity and the warm start.
+    const auto t1 = clock::now();
+    prepare(theta * h);
+
+    // 5. Solve.
+    const auto t2 = clock::now();
+    sweep_.begin_step(derive_seed(params_.seed, step_));
+    report.solve = solver::nlgs_solve<law_type, sweep_type>(rows_, states_, status_, active_, vel, law_,
+                                                            sweep_, theta * h, h, params_.solver,
+                                                            impulse_floor_, velocity_floor_, work_);
+    remember_impulses();
+    account_energy(report);
+    const auto t3 = clock::now();
+    report.detection_seconds = seconds(t0, t1);
+    report.prepare_seconds = seconds(t1, t2);
+    report.solve_seconds = seconds(t2, t3);
+
+    // 6. Positions at the end of the step.
+    for (body::body_index b = 0; b < n; ++b) {
+      const geometry::vec2 x = q_mid_[b] + theta * h * geometry::vec2(vel[b].vx, vel[b].vy);
+      bodies_.set_position(b, x, phi_mid_[b] + theta * h * vel[b].omega);
+    }
+    for (auto& p : planes_) plane_mid_point_scratch(p, theta * h);
+    for (auto& d : drums_) d.angle += d.omega * h;
+
+    time_ += h;
+    ++step_;
+    report.time = time_;
+    return report;
+  }
+
+ private:
+  static void plane_mid_point_scratch(body::plane_wall& p, double dt) { p.point += dt * p.velocity; }
+
+  void ensure_ground_slot() {
+    // The ground slot exists once a body was added; a scene with walls only has nothing to do.
+    auto vel = bodies_.velocities();
+    if (!vel.empty()) vel[bodies_.ground()] = body::body_velocity{};
+  }
+
+  bool detect() {
+    const std::size_t n = bodies_.size();
+    rows_.clear();
+    infos_.clear();
+    const double alert = params_.alert_distance;
+    const bool rebuilt = neighbours_.update(q_mid_, bodies_.bounding_radii(), alert, params_.verlet_skin);
+
+    manifold_cache_next_.reset(neighbours_.pairs().size());
+    for (const auto& [a, b] : neighbours_.pairs()) {
+      if (!bodies_.is_dynamic(a) && !bodies_.is_dynamic(b)) continue;
+      const solver::contact_key pair{solver::pair_key(a, b), 0};
+      const contact::pair_manifold* previous = manifold_cache_.find(pair);
+      const contact::pair_manifold m = contact::collide_polygons(view(a), view(b), alert, previous);
+      if (m.count == 0) continue;
+      manifold_cache_next_.insert(pair, m);
+      const body::body_index cand = m.first_is_candidate ? a : b;
+      const body::body_index anta = m.first_is_candidate ? b : a;
+      for (int k = 0; k < m.count; ++k)
+        push_point(m.points[k], cand, anta, {solver::pair_key(a, b), m.points[k].feature},
+                   contact_source::body_body, 0);
+    }
+    std::swap(manifold_cache_, manifold_cache_next_);
+
+    for (std::uint32_t w = 0; w < drums_.size(); ++w) {
+      const auto& d = drums_[w];
+      for (body::body_index b = 0; b < n; ++b) {
+        if (!bodies_.is_dynamic(b)) continue;
+        if ((q_mid_[b] - d.center).norm() + bodies_.bounding_radius(b) < d.radius - alert) continue;
+        scratch_.clear();
+        contact::collide_polygon_drum(view(b), d.center, d.radius, alert, scratch_);
+        for (const auto& p : scratch_)
+          push_point(p, b, bodies_.ground(), {solver::pair_key(b, solver::wall_id_base + w), p.feature},
+                     contact_source::drum, w);
+      }
+    }
+    for (std::uint32_t w = 0; w < planes_.size(); ++w) {
+      const auto& pl = planes_[w];
+      for (body::body_index b = 0; b < n; ++b) {
+        if (!bodies_.is_dynamic(b)) continue;
+        if ((q_mid_[b] - pl.point).dot(pl.normal) - bodies_.bounding_radius(b) > alert) continue;
+        scratch_.clear();
+        contact::collide_polygon_half_plane(view(b), pl.point, pl.normal, alert, scratch_);
+        const auto wall_id = static_cast<std::uint32_t>(solver::wall_id_base + drums_.size() + w);
+        for (const auto& p : scratch_)
+          push_point(p, b, bodies_.ground(), {solver::pair_key(b, wall_id), p.feature}, contact_source::plane,
+                     w);
+      }
+    }
+    return rebuilt;
+  }
+
+  contact::polygon_view view(body::body_index b) const {
+    return {bodies_.world_vertices(b), bodies_.world_normals(b)};
+  }
+
+  void push_point(const contact::contact_point& p, body::body_index i, body::body_index j,
+                  solver::contact_key key, contact_source source, std::uint32_t wall) {
+    solver::contact_row row;
+    row.i = i;
+    row.j = j;
+    row.nx = p.normal.x();
+    row.ny = p.normal.y();
+    row.gap = p.gap;
+    rows_.push_back(row);
+    infos_.push_back({key, source, wall, p.position});
+  }
+
+  geometry::vec2 wall_velocity(const contact_info& info) const {
+    switch (info.source) {
+      case contact_source::drum:
+        return drums_[info.wall].velocity_at(info.position);
+      case contact_source::plane:
+        return planes_[info.wall].velocity_at(info.position);
+      default:
+        return {0, 0};
+    }
+  }
+
+  void prepare(double theta_h) {
+    const std::size_t m = rows_.size();
+    states_.assign(m, point_state{});
+    status_.assign(m, laws::contact_status::inactive);
+    active_.clear();
+    auto vel = bodies_.velocities();
+    const body::body_index ground = bodies_.ground();
+    double min_mass = std::numeric_limits<double>::infinity();
+
+    for (std::size_t a = 0; a < m; ++a) {
+      auto& c = rows_[a];
+      const auto& info = infos_[a];
+      const geometry::vec2 n(c.nx, c.ny), t(-c.ny, c.nx);
+      const geometry::vec2 ri = info.position - q_mid_[c.i];
+      const geometry::vec2 rj =
+          c.j == ground ? geometry::vec2(0, 0) : geometry::vec2(info.position - q_mid_[c.j]);
+      c.rti = geometry::cross(ri, t);
+      c.rni = geometry::cross(ri, n);
+      c.rtj = geometry::cross(rj, t);
+      c.rnj = geometry::cross(rj, n);
+      const auto& bi = vel[c.i];
+      const auto& bj = vel[c.j];
+      c.w_tt = bi.inv_mass + bj.inv_mass + c.rti * c.rti * bi.inv_inertia + c.rtj * c.rtj * bj.inv_inertia;
+      c.w_nn = bi.inv_mass + bj.inv_mass + c.rni * c.rni * bi.inv_inertia + c.rnj * c.rnj * bj.inv_inertia;
+      c.w_tn = c.rti * c.rni * bi.inv_inertia + c.rtj * c.rnj * bj.inv_inertia;
+      c.w_tt = std::max(c.w_tt, 1e-6 * c.w_nn);  // keeps the block invertible for a point on the axis
+      if (bodies_.is_dynamic(c.i)) min_mass = std::min(min_mass, bodies_.mass(c.i));
+
+      // Constant-velocity walls: the material velocity is the same at both ends of the step.
+      const geometry::vec2 vw = wall_velocity(info);
+      c.wall_t = t.dot(vw);
+      c.wall_n = n.dot(vw);
+      const laws::velocity2 u_minus =
+          solver::relative_velocity(c, velocity_minus_[c.i], velocity_minus_[c.j]);
+      c.shift = restitution_.shift(u_minus);
+
+      laws::local_problem p;
+      p.w_tt = c.w_tt;
+      p.w_tn = c.w_tn;
+      p.w_nn = c.w_nn;
+      p.gap = c.gap;
+      p.theta_h = theta_h;
+      p.time_step = params_.time_step;
+      p.restitution_shift = c.shift;
+      c.r_t = c.r_n = 0;
+      if (!law_.is_active(p, states_[a])) continue;
+      status_[a] = laws::contact_status::open;
+      active_.push_back(static_cast<std::uint32_t>(a));
+      if (const laws::impulse2* old = impulses_.find(info.key)) {
+        c.r_t = old->t;
+        c.r_n = old->n;
+        solver::apply_impulse(c, vel[c.i], vel[c.j], c.r_t, c.r_n);
+      }
+    }
+    const double g = params_.gravity.norm();
+    impulse_floor_ = std::isfinite(min_mass) ? min_mass * g * params_.time_step : 0.0;
+    velocity_floor_ = g * params_.time_step;
+  }
+
+  void account_energy(step_report& report) const {
+    const auto vel = bodies_.velocities();
+    for (const std::uint32_t a : active_) {
+      const auto& c = rows_[a];
+      if (c.r_t == 0 && c.r_n == 0) continue;
+      const laws::velocity2 u_plus = solver::relative_velocity(c, vel[c.i], vel[c.j]);
+      const laws::velocity2 u_minus =
+          solver::relative_velocity(c, velocity_minus_[c.i], velocity_minus_[c.j]);
+      report.contact_work += 0.5 * (c.r_t * (u_plus.t + u_minus.t) + c.r_n * (u_plus.n + u_minus.n));
+      report.wall_work += c.r_t * c.wall_t + c.r_n * c.wall_n;
+      if (u_minus.n > 0 && c.r_n > 0) ++report.separating_points;
+    }
+  }
+
+  void remember_impulses() {
+    impulses_.reset(active_.size());
+    for (const std::uint32_t a : active_) {
+      const auto& c = rows_[a];
+      if (c.r_t != 0 || c.r_n != 0) impulses_.insert(infos_[a].key, {c.r_t, c.r_n});
+    }
+  }
+
+  simulation_parameters params_;
+  law_type law_;
+  restitution_type restitution_;
+  sweep_type sweep_;
+
+  body::body_store bodies_;
+  std::vector<body::drum_wall> drums_;
+  std::vector<body::plane_wall> planes_;
+  double time_ = 0;
+  std::uint64_t step_ = 0;
+
+  // Per-step work arrays, kept to avoid reallocation.
+  std::vector<body::body_velocity> velocity_minus_;
+  std::vector<geometry::vec2> q_mid_;
+  std::vector<double> phi_mid_;
+  contact::verlet_list neighbours_;
+  std::vector<contact::contact_point> scratch_;
+  std::vector<solver::contact_row> rows_;
+  std::vector<contact_info> infos_;
+  std::vector<point_state> states_;
+  std::vector<laws::contact_status> status_;
+  std::vector<std::uint32_t> active_;
+  solver::nlgs_workspace work_;
+  solver::contact_table<laws::impulse2> impulses_;
+  solver::contact_table<contact::pair_manifold> manifold_cache_, manifold_cache_next_;
+  double impulse_floor_ = 0;
+  double velocity_floor_ = 0;
+};
+
+}  // namespace cdbcm

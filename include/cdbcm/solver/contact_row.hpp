@@ -1,0 +1,53 @@
+#pragma once
+// The per-point record the body-level solver sweeps over: everything the local problem of
+// contact point alpha needs, precomputed once per step at the intermediate configuration.
+//
+// With lever arms r_i = x_c - x_i, r_j = x_c - x_j, frame (t, n), the relative velocity is
+//   u_t = t.(v_i - v_j) + w_i (r_i x t) - w_j (r_j x t) - t.v_wall
+//   u_n = n.(v_i - v_j) + w_i (r_i x n) - w_j (r_j x n) - n.v_wall
+// and the diagonal Delassus block W = H^T M^-1 H:
+//   W_tt = 1/m_i + 1/m_j + (r_i x t)^2/I_i + (r_j x t)^2/I_j, likewise W_nn, and
+//   W_tn = (r_i x t)(r_i x n)/I_i + (r_j x t)(r_j x n)/I_j.
+// Walls use the ground body slot (zero velocity and inverse mass) and carry their material
+// velocity in wall_t, wall_n.
+
+#include <cstdint>
+
+#include "cdbcm/body/body_store.hpp"
+#include "cdbcm/laws/local_problem.hpp"
+
+namespace cdbcm::solver {
+
+struct contact_row {
+  body::body_index i = 0, j = 0;  ///< candidate, antagonist (the ground slot for walls)
+  double nx = 0, ny = 1;          ///< unit normal from j to i; t = (-ny, nx)
+  double rti = 0, rni = 0;        ///< r_i x t, r_i x n (m)
+  double rtj = 0, rnj = 0;        ///< r_j x t, r_j x n (m)
+  double w_tt = 0, w_tn = 0, w_nn = 0;
+  double wall_t = 0, wall_n = 0;  ///< wall material velocity at x_c, end of step (m/s)
+  double r_t = 0, r_n = 0;        ///< impulse over the step (N s/m)
+  laws::velocity2 shift;          ///< restitution shift E u- (m/s)
+  double gap = 0;                 ///< gap at the intermediate configuration (m)
+};
+
+/// Relative velocity of a point from the current body velocities.
+inline laws::velocity2 relative_velocity(const contact_row& c, const body::body_velocity& bi,
+                                         const body::body_velocity& bj) {
+  const double dvx = bi.vx - bj.vx, dvy = bi.vy - bj.vy;
+  return {-c.ny * dvx + c.nx * dvy + bi.omega * c.rti - bj.omega * c.rtj - c.wall_t,
+          c.nx * dvx + c.ny * dvy + bi.omega * c.rni - bj.omega * c.rnj - c.wall_n};
+}
+
+/// Adds the impulse increment (d_t, d_n) to body i and its opposite to body j.
+inline void apply_impulse(const contact_row& c, body::body_velocity& bi, body::body_velocity& bj, double d_t,
+                          double d_n) {
+  const double px = -c.ny * d_t + c.nx * d_n, py = c.nx * d_t + c.ny * d_n;
+  bi.vx += bi.inv_mass * px;
+  bi.vy += bi.inv_mass * py;
+  bi.omega += bi.inv_inertia * (d_t * c.rti + d_n * c.rni);
+  bj.vx -= bj.inv_mass * px;
+  bj.vy -= bj.inv_mass * py;
+  bj.omega -= bj.inv_inertia * (d_t * c.rtj + d_n * c.rnj);
+}
+
+}  // namespace cdbcm::solver

@@ -1,0 +1,59 @@
+#pragma once
+// Runtime parameters of the nonlinear Gauss-Seidel solver and what one solve reports.
+
+#include <cstdint>
+
+#include "cdbcm/error.hpp"
+
+namespace cdbcm::solver {
+
+/// How a checked sweep decides convergence (docs/theory.md, "Convergence").
+enum class convergence_norm : std::uint8_t {
+  /// On local velocities (LMGC90's QM/16 family, the default): with dU the change of a point's
+  /// relative velocity caused by the other points since its previous visit and W R the change
+  /// its own impulse makes, over the N_a active points
+  ///   e_mean = sqrt(sum |dU|^2) / max(sqrt(sum |W R|^2), sqrt(N_a) u_floor) < tolerance,
+  ///   e_max  = max |dU| / max(sqrt(sum |W R|^2 / N_a), u_floor) < max_factor * tolerance.
+  /// It ignores self-stresses that leave every velocity unchanged: the impulses of a
+  /// hyperstatic packing (two points per side, dense piles) are not unique, and Gauss-Seidel
+  /// wanders among them while the motion has converged.
+  velocity_change,
+  /// On impulses: with dR the change of a point's impulse in the sweep,
+  ///   e_mean = sum |dR| / (N_a R_bar) < tolerance, e_max = max |dR| / R_bar < max_factor * tolerance,
+  /// R_bar = max(sum |R| / N_a, impulse_floor). Strict, but never met by the indeterminate
+  /// impulses of hyperstatic packings.
+  impulse_change,
+};
+
+/// Convergence of nonlinear Gauss-Seidel. The max test catches a newly created, under-resolved
+/// contact that the mean would hide (the "newcomer" problem of quadratic norms).
+struct solver_parameters {
+  convergence_norm norm = convergence_norm::velocity_change;
+  double tolerance = 1e-4;     ///< relative impulse change (dimensionless), > 0
+  double max_factor = 16.666;  ///< e_max bound as a multiple of tolerance (LMGC90's QM/16), >= 1
+  int max_iterations = 1000;   ///< sweep cap per step, >= 1
+  int min_iterations = 2;      ///< sweeps always done, >= 1
+  int check_every = 5;         ///< sweeps between convergence checks, >= 1
+  double relaxation = 1.0;     ///< R <- w R* + (1 - w) R_old, in (0, 1]
+
+  void validate() const {
+    require_positive("solver.tolerance", tolerance);
+    require_in_range("solver.max_factor", max_factor, 1.0, 1e12);
+    require_in_range("solver.max_iterations", max_iterations, 1, 1e9);
+    require_in_range("solver.min_iterations", min_iterations, 1, 1e9);
+    require_in_range("solver.check_every", check_every, 1, 1e9);
+    require_in_range("solver.relaxation", relaxation, 1e-6, 1.0);
+  }
+};
+
+/// What one contact solve did. A step never fails silently: converged says whether the
+/// tolerance was met within max_iterations.
+struct solve_report {
+  int iterations = 0;      ///< sweeps done
+  bool converged = true;   ///< tolerance met (true when there was nothing to solve)
+  double mean_change = 0;  ///< e_mean of the last checked sweep
+  double max_change = 0;   ///< e_max of the last checked sweep
+  std::uint32_t active_points = 0;
+};
+
+}  // namespace cdbcm::solver
