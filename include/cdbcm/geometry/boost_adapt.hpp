@@ -106,7 +106,7 @@ inline convex_polygon from_ring(const ring& r) {
   std::vector<vec2> v(r.begin(), r.end());
   for (std::size_t k = 0; k < v.size(); ++k)
     if (!is_finite(v[k]))
-      throw input_error("ring point " + std::to_string(k), "coordinate is NaN or infinite");
+      throw input_error(std::string("ring point ") + std::to_string(k), "coordinate is NaN or infinite");
   // Only signed area decides orientation here; bg::correct on an open ring does the same
   // reversal without closing it.
   ring oriented(v.begin(), v.end());

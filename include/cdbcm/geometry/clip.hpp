@@ -53,13 +53,20 @@ inline double clip_length_scale(std::span<const vec2> polygon) {
 
 namespace detail {
 inline std::string format_point(const vec2& p) {
-  return "(" + cdbcm::detail::format_value(p.x()) + ", " + cdbcm::detail::format_value(p.y()) + ")";
+  // Appending, rather than "literal" + std::string, sidesteps a g++ 12 -Wrestrict false positive.
+  std::string s = "(";
+  s += cdbcm::detail::format_value(p.x());
+  s += ", ";
+  s += cdbcm::detail::format_value(p.y());
+  s += ")";
+  return s;
 }
 
 inline void require_clip_line(const vec2& point, const vec2& normal) {
-  if (!is_finite(point)) throw input_error("clip point", "must be finite, got " + format_point(point));
+  if (!is_finite(point))
+    throw input_error("clip point", std::string("must be finite, got ") + format_point(point));
   if (!is_finite(normal) || !(normal.squaredNorm() > 0))
-    throw input_error("clip normal", "must be finite and nonzero, got " + format_point(normal));
+    throw input_error("clip normal", std::string("must be finite and nonzero, got ") + format_point(normal));
 }
 
 /// The point where edge a -> b crosses the line, from the signed distances s_a, s_b (opposite

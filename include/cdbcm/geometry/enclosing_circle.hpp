@@ -91,11 +91,12 @@ inline circle smallest_enclosing_circle_in_place(std::span<vec2> points, std::ui
   const std::size_t n = points.size();
   if (n == 0) throw input_error("points", "the smallest enclosing circle needs at least one point");
   if (n > std::numeric_limits<std::uint32_t>::max())
-    throw input_error("points", "at most 2^32 - 1 points are supported, got " + std::to_string(n));
+    throw input_error("points",
+                      std::string("at most 2^32 - 1 points are supported, got ") + std::to_string(n));
   double max_abs = 0;
   for (std::size_t k = 0; k < n; ++k) {
     if (!is_finite(points[k]))
-      throw input_error("point " + std::to_string(k), "coordinate is NaN or infinite");
+      throw input_error(std::string("point ") + std::to_string(k), "coordinate is NaN or infinite");
     max_abs = std::max(max_abs, points[k].cwiseAbs().maxCoeff());
   }
 
