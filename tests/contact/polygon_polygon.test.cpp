@@ -108,9 +108,11 @@ void check_manifold(const world_polygon& a, const world_polygon& b, const pair_m
   CHECK(any_within);
   if (m.count == 2) {
     CHECK(m.points[0].feature != m.points[1].feature);
-    // A point beyond the alert distance is only kept as the far end of a side-side contact.
+    // A point beyond the alert distance is only kept as the far end of a side-side contact: the two
+    // points then lie on an incident edge within 1e-2 rad of the reference edge (|dir.n| = sin of the
+    // tilt <= |n_inc + n| <= 1e-2).
     if (std::max(m.points[0].gap, m.points[1].gap) >= alert)
-      CHECK(std::min(m.points[0].gap, m.points[1].gap) < alert);
+      CHECK(std::abs((m.points[1].position - m.points[0].position).normalized().dot(n_ref)) <= 1e-2 + 1e-12);
   }
 }
 
