@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds cdbcm in Release and runs the main job: for now the cascading
-# flow of 500 unbreakable pentagons in the paper's drum (2 revolutions), with a progress bar,
+# flow of 300 unbreakable pentagons in the paper's drum (2 revolutions), with a progress bar,
 # then draws its figures into out/03_drum_flow/.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -4,7 +4,7 @@
 //   timeseries.csv  time, revolutions, dynamic angle, kinetic energy, contacts, solver iterations
 //   shapes.csv      body, vertex, local x, local y (body frame)
 //   bodies_NNN.csv  body, x, y, angle, vx, vy, omega at each snapshot
-// Usage: 03_drum_flow [--particles N] [--revolutions R] [--balls N] [--output-dir DIR]
+// Usage: 03_drum_flow [--particles N] [--revolutions R] [--balls N] [--time-step H] [--output-dir DIR]
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
@@ -54,8 +54,8 @@ void write_bodies(const std::filesystem::path& file, const cdbcm::body::body_sto
 }  // namespace
 
 int main(int argc, char** argv) {
-  int particles = 500, balls = 0;
-  double revolutions = 2;
+  int particles = 300, balls = 0;
+  double revolutions = 2, time_step = 5e-4;
   std::filesystem::path out = "out/03_drum_flow";
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
@@ -76,18 +76,18 @@ int main(int argc, char** argv) {
       out = next();
     else {
       std::fprintf(stderr,
-                   "usage: 03_drum_flow [--particles N] [--balls N] [--revolutions R] [--output-dir DIR]\n");
+                   "usage: 03_drum_flow [--particles N] [--balls N] [--revolutions R] [--time-step H] [--output-dir DIR]\n");
       return a == "--help" ? 0 : 2;
     }
   }
   std::filesystem::create_directories(out);
 
   cdbcm::simulation_parameters params;
-  params.time_step = 2e-4;
-  params.alert_distance = 1e-4;
-  params.verlet_skin = 2.5e-4;
+  params.time_step = time_step;
+  params.alert_distance = 2e-4;
+  params.verlet_skin = 5e-4;
   params.solver.tolerance = 1e-4;
-  params.solver.max_iterations = 1000;
+  params.solver.max_iterations = 200;
   cdbcm::simulation<> sim(params, cdbcm::laws::signorini_coulomb{0.4});
   cdbcm::scenarios::drum_fill_spec spec;
   spec.particles = particles;
