@@ -2,8 +2,10 @@
 // Boost.Geometry registration of cdbcm's geometry types, all in one place:
 //  - vec2 (Eigen::Matrix<double, 2, 1>) is a 2D cartesian point (coordinates in m);
 //  - convex_polygon is a read-only, counter-clockwise, OPEN ring (no repeated closing vertex),
-//    so that bg::area, bg::centroid, bg::within, bg::intersects, bg::intersection ... take it as is.
+//    so that bg::area, bg::centroid, bg::within, bg::intersects ... take it as is.
 // Also the editable ring type `ring` and the conversions to and from convex_polygon.
+// For polygon-polygon overlays prefer cdbcm::geometry::intersect (intersection.hpp): Boost 1.74
+// rescales overlay inputs to an integer grid, which costs about 8 digits of accuracy.
 //
 // Registering a type with Boost.Geometry means specialising its traits (tag, coordinate_type,
 // coordinate_system, dimension, access for points; tag, point_order, closure for rings) and making
@@ -28,6 +30,8 @@
 #undef CDBCM_UNDEF_BOOST_ALLOW_DEPRECATED_HEADERS
 #endif
 #include <cstddef>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "cdbcm/geometry/convex_polygon.hpp"
@@ -103,15 +107,12 @@ inline ring to_ring(const convex_polygon& p) {
 /// Throws input_error if what remains is not a valid convex polygon (fewer than 3 vertices, zero
 /// area, a reflex vertex, a NaN coordinate).
 inline convex_polygon from_ring(const ring& r) {
-  std::vector<vec2> v(r.begin(), r.end());
-  for (std::size_t k = 0; k < v.size(); ++k)
-    if (!is_finite(v[k]))
+  for (std::size_t k = 0; k < r.size(); ++k)
+    if (!is_finite(r[k]))
       throw input_error(std::string("ring point ") + std::to_string(k), "coordinate is NaN or infinite");
-  // Only signed area decides orientation here; bg::correct on an open ring does the same
-  // reversal without closing it.
-  ring oriented(v.begin(), v.end());
-  boost::geometry::correct(oriented);
-  v.assign(oriented.begin(), oriented.end());
+  ring oriented = r;
+  boost::geometry::correct(oriented);  // reverses a clockwise ring; an open ring stays open
+  std::vector<vec2> v = std::move(static_cast<std::vector<vec2>&>(oriented));
   const double tolerance = convex_polygon::relative_tolerance * detail::extent_of(v);
   // A reflex vertex must reach the constructor, which reports it, instead of being removed.
   detail::clean_ring(v, tolerance, /*drop_reflex=*/false);
