@@ -1,10 +1,11 @@
 // Cost of one exact 2x2 Signorini-Coulomb local solve, over a fixed set of random problems
 // mixing open, sticking and sliding cases.
+#include "cdbcm/laws/coulomb_local_solver.hpp"
+
 #include <benchmark/benchmark.h>
 
 #include <vector>
 
-#include "cdbcm/laws/coulomb_local_solver.hpp"
 #include "cdbcm/random.hpp"
 
 namespace {

@@ -41,8 +41,7 @@ inline void require_finite(std::string_view field, double value) {
 /// Throws unless value is finite and > 0.
 inline void require_positive(std::string_view field, double value) {
   require_finite(field, value);
-  if (!(value > 0))
-    throw input_error(std::string(field), "must be > 0, got " + detail::format_value(value));
+  if (!(value > 0)) throw input_error(std::string(field), "must be > 0, got " + detail::format_value(value));
 }
 
 /// Throws unless value is finite and >= 0.

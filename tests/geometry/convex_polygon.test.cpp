@@ -47,7 +47,8 @@ TEST_SUITE("geometry/convex_polygon") {
       const auto p = cdbcm::geometry::regular_polygon(n, d, 0.3, {0.01, -0.02});
       const double r = d / 2;
       CHECK(p.area() == doctest::Approx(0.5 * n * r * r * std::sin(2 * std::numbers::pi / n)).epsilon(1e-12));
-      CHECK(p.polar_moment() == doctest::Approx(cdbcm::geometry::regular_polygon_polar_moment(n, r)).epsilon(1e-11));
+      CHECK(p.polar_moment() ==
+            doctest::Approx(cdbcm::geometry::regular_polygon_polar_moment(n, r)).epsilon(1e-11));
       CHECK(p.bounding_radius() == doctest::Approx(r).epsilon(1e-12));
     }
   }
@@ -70,7 +71,8 @@ TEST_SUITE("geometry/convex_polygon") {
   TEST_CASE("clockwise input is reordered to counter-clockwise") {
     const convex_polygon p{{0, 0}, {0, 1}, {1, 1}, {1, 0}};
     CHECK(p.area() == doctest::Approx(1.0));
-    for (std::size_t k = 0; k < p.size(); ++k) CHECK(cdbcm::geometry::cross(p.edge(k), p.edge((k + 1) % 4)) > 0);
+    for (std::size_t k = 0; k < p.size(); ++k)
+      CHECK(cdbcm::geometry::cross(p.edge(k), p.edge((k + 1) % 4)) > 0);
   }
 
   TEST_CASE("invalid polygons are rejected with the offending vertex named") {
@@ -85,7 +87,8 @@ TEST_SUITE("geometry/convex_polygon") {
     CHECK(message_of({{0, 0}, {1, 0}, {2, 0}, {1, 1}}).find("vertex 1: is collinear") != std::string::npos);
     // A pentagram: every turn is to the left, but the outline winds twice.
     std::vector<vec2> star;
-    for (int k = 0; k < 5; ++k) star.emplace_back(std::cos(4 * std::numbers::pi * k / 5), std::sin(4 * std::numbers::pi * k / 5));
+    for (int k = 0; k < 5; ++k)
+      star.emplace_back(std::cos(4 * std::numbers::pi * k / 5), std::sin(4 * std::numbers::pi * k / 5));
     CHECK(message_of(star).find("self-overlapping") != std::string::npos);
   }
 }

@@ -8,7 +8,8 @@ using namespace cdbcm::laws;
 
 namespace {
 // Checks the Signorini-Coulomb conditions on (R, w = W R + b) to a relative tolerance.
-void check_coulomb(double w_tt, double w_tn, double w_nn, double b_t, double b_n, double mu, const local_solution& s) {
+void check_coulomb(double w_tt, double w_tn, double w_nn, double b_t, double b_n, double mu,
+                   const local_solution& s) {
   const double scale = std::abs(b_t) + std::abs(b_n);
   const double tol = 1e-10 * scale;
   const double u_t = w_tt * s.r.t + w_tn * s.r.n + b_t;

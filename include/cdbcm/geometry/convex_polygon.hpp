@@ -106,8 +106,7 @@ class convex_polygon {
  private:
   void validate() {
     const std::size_t n = vertices_.size();
-    if (n < 3)
-      throw input_error("polygon", "needs at least 3 vertices, got " + std::to_string(n));
+    if (n < 3) throw input_error("polygon", "needs at least 3 vertices, got " + std::to_string(n));
     for (std::size_t k = 0; k < n; ++k)
       if (!is_finite(vertices_[k]))
         throw input_error("polygon vertex " + std::to_string(k), "coordinate is NaN or infinite");
@@ -120,8 +119,7 @@ class convex_polygon {
     for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = a + 1; b < n; ++b)
         if ((vertices_[a] - vertices_[b]).squaredNorm() <= relative_tolerance * relative_tolerance * scale2)
-          throw input_error("polygon vertex " + std::to_string(b),
-                            "repeats vertex " + std::to_string(a));
+          throw input_error("polygon vertex " + std::to_string(b), "repeats vertex " + std::to_string(a));
 
     compute_mass_properties();
     if (std::abs(area_) <= relative_tolerance * scale2)
@@ -165,7 +163,8 @@ class convex_polygon {
       const double c = cross(p, q);
       twice_area += c;
       g_sum += (p + q) * c;
-      jo += c * (p.x() * p.x() + p.x() * q.x() + q.x() * q.x() + p.y() * p.y() + p.y() * q.y() + q.y() * q.y());
+      jo +=
+          c * (p.x() * p.x() + p.x() * q.x() + q.x() * q.x() + p.y() * p.y() + p.y() * q.y() + q.y() * q.y());
     }
     area_ = 0.5 * twice_area;
     const vec2 g_local = g_sum / (3.0 * twice_area);

@@ -17,7 +17,8 @@ namespace cdbcm::geometry {
 /// (m) centred at `center`; vertex 0 sits at polar angle `angle` (radians).
 inline convex_polygon regular_polygon(int sides, double circumscribed_diameter, double angle = 0.0,
                                       const vec2& center = vec2(0, 0)) {
-  if (sides < 3) throw input_error("sides", "a regular polygon needs at least 3 sides, got " + std::to_string(sides));
+  if (sides < 3)
+    throw input_error("sides", "a regular polygon needs at least 3 sides, got " + std::to_string(sides));
   require_positive("circumscribed_diameter", circumscribed_diameter);
   require_finite("angle", angle);
   const double r = 0.5 * circumscribed_diameter;

@@ -25,15 +25,15 @@
 namespace cdbcm::laws {
 
 template <class L>
-concept ContactLaw =
-    std::copyable<L> && std::default_initializable<L> &&
-    requires { { L::name } -> std::convertible_to<std::string_view>; } &&
-    requires { typename L::point_state; } &&
-    std::is_trivially_copyable_v<typename L::point_state> &&
+concept ContactLaw = std::copyable<L> && std::default_initializable<L> && requires {
+  { L::name } -> std::convertible_to<std::string_view>;
+} && requires {
+  typename L::point_state;
+} && std::is_trivially_copyable_v<typename L::point_state> &&
     requires(const L& law, const local_problem& p, const typename L::point_state& s) {
-      { law.is_active(p, s) } -> std::same_as<bool>;
-      { law.solve_local(p, s) } -> std::same_as<local_solution>;
-      law.validate();
-    };
+  { law.is_active(p, s) } -> std::same_as<bool>;
+  { law.solve_local(p, s) } -> std::same_as<local_solution>;
+  law.validate();
+};
 
 }  // namespace cdbcm::laws

@@ -19,11 +19,11 @@
 namespace cdbcm::restitution {
 
 template <class R>
-concept RestitutionRule = std::copyable<R> && std::default_initializable<R> &&
-                          requires { { R::name } -> std::convertible_to<std::string_view>; } &&
-                          requires(const R& rule, const laws::velocity2& u_minus) {
-                            { rule.shift(u_minus) } -> std::same_as<laws::velocity2>;
-                            rule.validate();
-                          };
+concept RestitutionRule = std::copyable<R> && std::default_initializable<R> && requires {
+  { R::name } -> std::convertible_to<std::string_view>;
+} && requires(const R& rule, const laws::velocity2& u_minus) {
+  { rule.shift(u_minus) } -> std::same_as<laws::velocity2>;
+  rule.validate();
+};
 
 }  // namespace cdbcm::restitution

@@ -18,12 +18,11 @@
 namespace cdbcm::tessellation {
 
 template <class T>
-concept TessellationGenerator =
-    std::copyable<T> && std::default_initializable<T> &&
-    requires { { T::name } -> std::convertible_to<std::string_view>; } &&
-    requires(const T& gen, const geometry::convex_polygon& parent, std::uint64_t seed) {
-      { gen.tessellate(parent, seed) } -> std::same_as<std::vector<geometry::convex_polygon>>;
-      gen.validate();
-    };
+concept TessellationGenerator = std::copyable<T> && std::default_initializable<T> && requires {
+  { T::name } -> std::convertible_to<std::string_view>;
+} && requires(const T& gen, const geometry::convex_polygon& parent, std::uint64_t seed) {
+  { gen.tessellate(parent, seed) } -> std::same_as<std::vector<geometry::convex_polygon>>;
+  gen.validate();
+};
 
 }  // namespace cdbcm::tessellation

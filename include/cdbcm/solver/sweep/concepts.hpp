@@ -19,11 +19,11 @@
 namespace cdbcm::solver::sweep {
 
 template <class S>
-concept SweepOrder = std::copyable<S> && std::default_initializable<S> &&
-                     requires { { S::name } -> std::convertible_to<std::string_view>; } &&
-                     requires(S& order, std::span<std::uint32_t> indices, std::uint64_t seed, int sweep) {
-                       order.begin_step(seed);
-                       order.arrange(indices, sweep);
-                     };
+concept SweepOrder = std::copyable<S> && std::default_initializable<S> && requires {
+  { S::name } -> std::convertible_to<std::string_view>;
+} && requires(S& order, std::span<std::uint32_t> indices, std::uint64_t seed, int sweep) {
+  order.begin_step(seed);
+  order.arrange(indices, sweep);
+};
 
 }  // namespace cdbcm::solver::sweep
