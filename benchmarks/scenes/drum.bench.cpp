@@ -21,7 +21,7 @@ cdbcm::simulation<>& settled_drum() {
     spec.particles = 750;
     spec.balls = 25;
     cdbcm::scenarios::fill_drum(*s, spec);
-    for (int k = 0; k < 3000; ++k) s->step();  // 0.3 s: the charge has fallen and is being lifted
+    for (int k = 0; k < 1000; ++k) s->step();  // 0.1 s: the charge has fallen onto the wall
     return s;
   }();
   return *sim;
@@ -51,7 +51,7 @@ void BM_drum_step_750_pentagons_25_balls(benchmark::State& state) {
   state.counters["ns_per_contact_iteration"] = 1e9 * solve / std::max(1.0, visits);
   state.SetLabel("h = 1e-4 s, tol 1e-4");
 }
-BENCHMARK(BM_drum_step_750_pentagons_25_balls)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_drum_step_750_pentagons_25_balls)->Unit(benchmark::kMillisecond);
 
 // One nonlinear Gauss-Seidel sweep over the drum's active points, from a snapshot of a step's
 // contacts: isolates the sweep kernel (local solve + two body updates per point).
