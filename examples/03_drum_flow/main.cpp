@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
       out = next();
     else {
       std::fprintf(stderr,
-                   "usage: 03_drum_flow [--particles N] [--balls N] [--revolutions R] [--time-step H] [--output-dir DIR]\n");
+                   "usage: 03_drum_flow [--particles N] [--balls N] [--revolutions R] [--time-step H] "
+                   "[--output-dir DIR]\n");
       return a == "--help" ? 0 : 2;
     }
   }

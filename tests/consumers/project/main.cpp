@@ -1,6 +1,5 @@
 // A downstream program: builds a pentagon through the public headers and checks its area.
 #include <cdbcm/geometry/regular_polygon.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <numbers>
