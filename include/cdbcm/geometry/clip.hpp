@@ -88,7 +88,8 @@ inline vec2 crossing(const vec2& a, const vec2& b, double s_a, double s_b) {
 ///   length_scale (m) the length L the tolerances refer to: a vertex within 1e-9 L of the line
 ///                   lies on it, output vertices closer than 1e-12 L are merged. Clipping the
 ///                   result again by the same line with the same L returns it unchanged.
-/// Allocation-free once out.capacity() >= polygon.size() + 1 (reuse the buffers in a loop);
+/// Allocation-free once out.capacity() >= 2 (polygon.size() + 1), as both sides are built in `out`
+/// (reuse the buffers in a loop: the first call reserves that much);
 /// `out` must not share storage with `polygon`. Throws input_error for a non-finite point or a
 /// zero or non-finite normal.
 inline bool clip_half_plane_into(std::span<const vec2> polygon, const vec2& point, const vec2& normal,
