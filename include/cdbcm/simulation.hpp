@@ -68,9 +68,10 @@ struct contact_info {
 };
 
 struct step_report {
-  std::uint64_t step = 0;      ///< index of the step just done (0-based)
-  double time = 0;             ///< simulated time at the end of the step (s)
-  std::uint32_t contacts = 0;  ///< points found by the narrow phase
+  std::uint64_t step = 0;          ///< index of the step just done (0-based)
+  double time = 0;                 ///< simulated time at the end of the step (s)
+  std::uint32_t contacts = 0;      ///< points found by the narrow phase
+  std::uint32_t warm_started = 0;  ///< active points that found their previous impulse
   bool neighbour_list_rebuilt = false;
   solver::solve_report solve;
   // Energy budget of the step (J/m), exact for theta = 1/2: the change of kinetic plus potential
@@ -129,6 +130,11 @@ class simulation {
   std::span<body::drum_wall> drums() { return drums_; }
   std::span<body::plane_wall> planes() { return planes_; }
   const simulation_parameters& parameters() const { return params_; }
+  /// Changes the solver settings between steps (for example a tighter tolerance for a phase of a run).
+  void set_solver_parameters(const solver::solver_parameters& solver) {
+    solver.validate();
+    params_.solver = solver;
+  }
   const law_type& law() const { return law_; }
   const restitution_type& restitution() const { return restitution_; }
 
@@ -193,7 +199,7 @@ class simulation {
 
     // 4. Prepare frames, blocks, shifts, activity and the warm start.
     const auto t1 = clock::now();
-    prepare(theta * h);
+    report.warm_started = prepare(theta * h);
 
     // 5. Solve.
     const auto t2 = clock::now();
@@ -309,7 +315,8 @@ class simulation {
     }
   }
 
-  void prepare(double theta_h) {
+  std::uint32_t prepare(double theta_h) {
+    std::uint32_t warm = 0;
     const std::size_t m = rows_.size();
     states_.assign(m, point_state{});
     status_.assign(m, laws::contact_status::inactive);
@@ -361,11 +368,13 @@ class simulation {
         c.r_t = old->t;
         c.r_n = old->n;
         solver::apply_impulse(c, vel[c.i], vel[c.j], c.r_t, c.r_n);
+        ++warm;
       }
     }
     const double g = params_.gravity.norm();
     impulse_floor_ = std::isfinite(min_mass) ? min_mass * g * params_.time_step : 0.0;
     velocity_floor_ = g * params_.time_step;
+    return warm;
   }
 
   void account_energy(step_report& report) const {

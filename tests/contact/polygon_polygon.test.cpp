@@ -492,11 +492,33 @@ TEST_SUITE("contact/polygon_polygon") {
     const pair_manifold s1 = collide_polygons(box(2.51, 1e-3, 3.51, 1).view(), bar.view(), 1e-2);
     REQUIRE(s0.count == 2);
     REQUIRE(s1.count == 2);
-    // One end is the square's corner, the other its edge cut by the side line x = 3 of the bar's face.
-    CHECK(polygon_feature::unpack(s0.points[0].feature).clipped !=
-          polygon_feature::unpack(s0.points[1].feature).clipped);
+    // One end is the square's corner, the other its edge cut by the side line x = 3 of the bar's face;
+    // both are keyed by the edge pair and the end of the overlap, so the keys differ only in the end.
+    const auto f0 = polygon_feature::unpack(s0.points[0].feature),
+               f1 = polygon_feature::unpack(s0.points[1].feature);
+    CHECK(f0.clipped);
+    CHECK(f1.clipped);
+    CHECK(f0.incident_index == f1.incident_index);
+    CHECK(f0.side != f1.side);
     CHECK(s0.points[0].feature == s1.points[0].feature);
     CHECK(s0.points[1].feature == s1.points[1].feature);
+  }
+
+  TEST_CASE("stacked equal squares: the side-side keys do not depend on round-off at the aligned corners") {
+    // The upper square's corners sit exactly on the ends of the lower face, so whether an end is a
+    // vertex or a clipped point is decided by round-off; the keys must not be.
+    const auto lower = box(-1, -1, 1, 0);
+    std::uint32_t keys[2] = {0, 0};
+    for (const double eps : {0.0, 1e-15, -1e-15, 3e-16, -7e-16}) {
+      const pair_manifold m = collide_polygons(box(-1 + eps, -eps, 1 - eps, 2).view(), lower.view(), 1e-2);
+      REQUIRE(m.count == 2);
+      if (keys[0] == 0) {
+        keys[0] = m.points[0].feature;
+        keys[1] = m.points[1].feature;
+      }
+      CHECK(m.points[0].feature == keys[0]);
+      CHECK(m.points[1].feature == keys[1]);
+    }
   }
 
   TEST_CASE("pentagon against a 16-gon ball: vertex contact at the exact gap") {

@@ -49,7 +49,7 @@ struct plane_wall {
     require_finite("plane.velocity.y", velocity.y());
     if (std::abs(normal.norm() - 1) > 1e-12)
       throw input_error("plane.normal",
-                        "must be a unit vector, has norm " + detail::format_value(normal.norm()));
+                        "must be a unit vector, has norm " + cdbcm::detail::format_value(normal.norm()));
   }
 };
 

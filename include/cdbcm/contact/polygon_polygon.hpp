@@ -63,7 +63,8 @@ struct polygon_contact_settings {
 ///   bits 17-31  the reference edge index.
 /// A point that is an incident vertex is keyed by that vertex rather than by the incident edge, so that
 /// a corner resting on a face keeps its key when the two edges around the corner trade places as the
-/// incident edge.
+/// incident edge. The two points of a side-side contact are both keyed as kind 1 with the incident
+/// edge and the end of the overlap they sit at (side 1 towards reference vertex k+1, side 0 towards k).
 struct polygon_feature {
   int reference_edge = 0;
   int incident_index = 0;  ///< vertex index (kind 0) or edge index (kind 1) on the incident polygon
@@ -274,6 +275,16 @@ inline pair_manifold collide_polygons(const polygon_view& a, const polygon_view&
   }
 
   if (facing && std::min(p1.gap, p2.gap) < alert_distance) {
+    // Side-side: the two ends of the overlap are keyed by the edge pair and the end, whether an end
+    // is an incident vertex or a clipped point. Aligned corners (stacked equal blocks) switch
+    // between the two by round-off from one step to the next, which would lose the warm start.
+    polygon_feature f = base;
+    f.incident_index = static_cast<int>(e);
+    f.clipped = true;
+    f.side = 1;
+    p1.feature = f.pack();
+    f.side = 0;
+    p2.feature = f.pack();
     m.points[m.count++] = p1;
     m.points[m.count++] = p2;
   } else {

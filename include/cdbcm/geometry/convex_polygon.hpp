@@ -148,7 +148,8 @@ class convex_polygon {
     }
     // All left turns but winding more than once: a star-shaped, self-overlapping outline.
     if (std::abs(turning - 2 * std::numbers::pi) > 1e-6)
-      throw input_error("polygon", "outline winds " + detail::format_value(turning / (2 * std::numbers::pi)) +
+      throw input_error("polygon", "outline winds " +
+                                       cdbcm::detail::format_value(turning / (2 * std::numbers::pi)) +
                                        " times: it is self-overlapping, not convex");
   }
 

@@ -43,10 +43,6 @@ struct circle {
 
 namespace detail {
 
-// convex_polygon.hpp (and maybe other code of this namespace) says detail::format_value meaning
-// cdbcm::detail's; once cdbcm::geometry::detail exists that name would be looked up here instead.
-using cdbcm::detail::format_value;
-
 /// The circle with segment [a, b] as a diameter.
 inline circle diameter_circle(const vec2& a, const vec2& b) {
   const vec2 c = 0.5 * (a + b);
