@@ -25,6 +25,7 @@ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDBCM_SANITIZE=ON \
 cmake --build build/asan -j "$jobs"
 echo "== Sanitizer tests"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/asan -j "$jobs" --output-on-failure --timeout 1800 -LE consumers
+  ctest --test-dir build/asan -j "$jobs" --output-on-failure --timeout 1800 -LE consumers \
+  -E "cascading flow with a stable angle"  # a 2-revolution drum run: minutes in Release, too slow here
 
 echo "== all tests passed in $(( $(date +%s) - start )) s"

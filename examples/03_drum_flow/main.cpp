@@ -4,7 +4,8 @@
 //   timeseries.csv  time, revolutions, dynamic angle, kinetic energy, contacts, solver iterations
 //   shapes.csv      body, vertex, local x, local y (body frame)
 //   bodies_NNN.csv  body, x, y, angle, vx, vy, omega at each snapshot
-// Usage: 03_drum_flow [--particles N] [--revolutions R] [--balls N] [--time-step H] [--output-dir DIR]
+// Usage: 03_drum_flow [--particles N] [--revolutions R] [--balls N] [--time-step H] [--wall-mu MU]
+// [--output-dir DIR]
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
@@ -55,7 +56,7 @@ void write_bodies(const std::filesystem::path& file, const cdbcm::body::body_sto
 
 int main(int argc, char** argv) {
   int particles = 300, balls = 0;
-  double revolutions = 2, time_step = 5e-4;
+  double revolutions = 2, time_step = 5e-4, wall_mu = -1;
   std::filesystem::path out = "out/03_drum_flow";
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
@@ -74,10 +75,14 @@ int main(int argc, char** argv) {
       revolutions = std::stod(next());
     else if (a == "--output-dir")
       out = next();
+    else if (a == "--time-step")
+      time_step = std::stod(next());
+    else if (a == "--wall-mu")
+      wall_mu = std::stod(next());
     else {
       std::fprintf(stderr,
                    "usage: 03_drum_flow [--particles N] [--balls N] [--revolutions R] [--time-step H] "
-                   "[--output-dir DIR]\n");
+                   "[--wall-mu MU] [--output-dir DIR]\n");
       return a == "--help" ? 0 : 2;
     }
   }
@@ -89,7 +94,7 @@ int main(int argc, char** argv) {
   params.verlet_skin = 5e-4;
   params.solver.tolerance = 1e-4;
   params.solver.max_iterations = 200;
-  cdbcm::simulation<> sim(params, cdbcm::laws::signorini_coulomb{0.4});
+  cdbcm::simulation<> sim(params, cdbcm::laws::signorini_coulomb{.mu = 0.4, .wall_mu = wall_mu});
   cdbcm::scenarios::drum_fill_spec spec;
   spec.particles = particles;
   spec.balls = balls;

@@ -318,7 +318,7 @@ class simulation {
   std::uint32_t prepare(double theta_h) {
     std::uint32_t warm = 0;
     const std::size_t m = rows_.size();
-    states_.assign(m, point_state{});
+    states_.resize(m);
     status_.assign(m, laws::contact_status::inactive);
     active_.clear();
     auto vel = bodies_.velocities();
@@ -328,6 +328,12 @@ class simulation {
     for (std::size_t a = 0; a < m; ++a) {
       auto& c = rows_[a];
       const auto& info = infos_[a];
+      if constexpr (laws::HasPointStateFactory<law_type>)
+        states_[a] =
+            law_.make_point_state(info.source == contact_source::body_body ? laws::pair_kind::between_bodies
+                                                                           : laws::pair_kind::against_wall);
+      else
+        states_[a] = point_state{};
       const geometry::vec2 n(c.nx, c.ny), t(-c.ny, c.nx);
       const geometry::vec2 ri = info.position - q_mid_[c.i];
       const geometry::vec2 rj =

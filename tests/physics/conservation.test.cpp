@@ -165,6 +165,9 @@ TEST_SUITE("physics/validation") {
           }) == "gravity.y");
     CHECK(error_field([] { simulation<> sim({}, laws::signorini_coulomb{-0.1}); }) == "contact_law.mu");
     CHECK(error_field([] {
+            simulation<> sim({}, laws::signorini_coulomb{.mu = 0.4, .wall_mu = std::nan("")});
+          }) == "contact_law.wall_mu");
+    CHECK(error_field([] {
             simulation<> sim({}, {}, restitution::weighted_mean{1.5, 0});
           }) == "restitution.e_n");
     CHECK(error_field([] {

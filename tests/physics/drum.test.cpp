@@ -131,4 +131,41 @@ TEST_SUITE("physics/drum") {
     CHECK(x_centre > 0);
     CHECK(max_speed < 3 * spec.drum_rpm * 2 * std::numbers::pi / 60 * spec.drum_radius);
   }
+
+  TEST_CASE("500 pentagons with a rough drum wall settle into a cascading flow with a stable angle") {
+    // With the particles' own mu = 0.4 on the smooth wall, a charge this thin (10 % of the drum)
+    // slips on the wall as a block and surges: the wall slip angle (26 deg, test above) is below the
+    // dynamic angle of the bed. wall_mu = 0.8 locks the charge to the wall, as lifters or a rough
+    // liner do, and the bed cascades.
+    simulation_parameters p;
+    p.time_step = 5e-4;
+    p.alert_distance = 2e-4;
+    p.verlet_skin = 5e-4;
+    p.solver.tolerance = 1e-4;
+    p.solver.max_iterations = 200;
+    simulation<> sim(p, laws::signorini_coulomb{.mu = 0.4, .wall_mu = 0.8});
+    scenarios::drum_fill_spec spec;
+    spec.particles = 500;
+    scenarios::fill_drum(sim, spec);
+    const double period = 60.0 / spec.drum_rpm;
+    const int steps_per_rev = static_cast<int>(std::lround(period / p.time_step));
+    for (int k = 0; k < steps_per_rev; ++k) sim.step();  // the flow forms within one revolution
+    std::vector<double> angles;
+    for (int k = 0; k < steps_per_rev; ++k) {
+      sim.step();
+      if (k % 40 == 0) angles.push_back(bed_angle_degrees(sim));
+    }
+    double mean = 0;
+    for (double a : angles) mean += a;
+    mean /= static_cast<double>(angles.size());
+    double var = 0;
+    for (double a : angles) var += (a - mean) * (a - mean);
+    const double spread = std::sqrt(var / static_cast<double>(angles.size()));
+    MESSAGE("dynamic angle " << mean << " deg, standard deviation " << spread << " deg over one revolution");
+    // Angular frictional particles flow at dynamic angles of 25-50 degrees; a steady cascade keeps
+    // its angle within a few degrees (the surging smooth-wall bed swings by more than 40).
+    CHECK(mean > 25);
+    CHECK(mean < 50);
+    CHECK(spread < 3);
+  }
 }

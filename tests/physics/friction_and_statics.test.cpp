@@ -21,8 +21,8 @@ struct incline_result {
   double normal_force, tangential_force, weight;
 };
 
-incline_result run_incline(double slope, double mu, int steps, double h = 1e-3) {
-  simulation<> sim(testing::analytic_parameters(h), laws::signorini_coulomb{mu});
+incline_result run_incline(double slope, double mu, int steps, double h = 1e-3, double wall_mu = -1) {
+  simulation<> sim(testing::analytic_parameters(h), laws::signorini_coulomb{.mu = mu, .wall_mu = wall_mu});
   const vec2 along(std::cos(slope), std::sin(slope)), normal(-std::sin(slope), std::cos(slope));
   sim.add_plane(body::plane_wall{{0, 0}, normal, {0, 0}});
   const double height = 0.01, width = 0.03;
@@ -50,6 +50,17 @@ TEST_SUITE("physics/incline") {
     CHECK(std::abs(r.normal_velocity) < 1e-10);
     CHECK(r.normal_force == doctest::Approx(r.weight * std::cos(slope)).epsilon(1e-6));
     CHECK(r.tangential_force == doctest::Approx(r.weight * std::sin(slope)).epsilon(1e-6));
+  }
+
+  TEST_CASE("wall contacts use wall_mu: the block follows the wall's coefficient, not the bodies' one") {
+    const double slope = 30.0 * std::numbers::pi / 180;
+    // Frictionless between bodies, mu = 0.7 against walls: it sticks (tan 30 deg = 0.577).
+    const auto stuck = run_incline(slope, 0.0, 500, 1e-3, 0.7);
+    CHECK(std::abs(stuck.downhill_velocity) < 1e-9);
+    // mu = 0.7 between bodies, 0.2 against walls: it slides with a = g (sin - 0.2 cos).
+    const auto sliding = run_incline(slope, 0.7, 500, 1e-3, 0.2);
+    CHECK(sliding.downhill_velocity / sliding.time ==
+          doctest::Approx(9.81 * (std::sin(slope) - 0.2 * std::cos(slope))).epsilon(0.01));
   }
 
   TEST_CASE("a block slides with a = g (sin theta - mu cos theta) when tan(theta) > mu") {

@@ -15,6 +15,9 @@
 //  (5) law.solve_local(problem, state) -> local_solution: the exact solution of the local
 //      problem, the impulse satisfying the law with w = W R + b (+ its own shifts).
 //  (6) law.validate() throws cdbcm::input_error naming the field if a parameter is out of range.
+//  Optional:
+//  (7) law.make_point_state(pair_kind) -> point_state: the state of a newly detected point. Without it
+//      the simulator value-initialises point_state.
 
 #include <concepts>
 #include <string_view>
@@ -34,6 +37,12 @@ concept ContactLaw = std::copyable<L> && std::default_initializable<L> && requir
   { law.is_active(p, s) } -> std::same_as<bool>;
   { law.solve_local(p, s) } -> std::same_as<local_solution>;
   law.validate();
+};
+
+/// Whether L provides the optional requirement (7) of ContactLaw.
+template <class L>
+concept HasPointStateFactory = requires(const L& law, pair_kind kind) {
+  { law.make_point_state(kind) } -> std::same_as<typename L::point_state>;
 };
 
 }  // namespace cdbcm::laws

@@ -36,6 +36,12 @@ struct local_problem {
   double time_step = 0;         ///< h (s)
 };
 
+/// Which kind of pair a contact point belongs to, for laws whose parameters depend on it.
+enum class pair_kind : std::uint8_t {
+  between_bodies,  ///< two bodies (particles, balls, cells)
+  against_wall,    ///< a body against a drum or plane wall
+};
+
 /// What the local solve found for one point.
 enum class contact_status : std::uint8_t {
   inactive,        ///< not in the sweep this step (predicted gap open)

@@ -16,6 +16,7 @@
 //    would inject energy). A true impact with restitution (E u- != 0) needs the velocity rule
 //    to bounce, so such a point still waits for g_m <= 0.
 
+#include <cmath>
 #include <cstdint>
 #include <string_view>
 
@@ -40,21 +41,34 @@ inline double unilateral_normal_shift(const local_problem& p) {
 
 struct signorini_coulomb {
   static constexpr std::string_view name = "signorini_coulomb";
-  struct point_state {};
+  /// The friction coefficient of the point, set from mu or wall_mu when it is detected.
+  struct point_state {
+    double mu = 0.4;
+  };
 
-  double mu = 0.4;  ///< Coulomb friction coefficient (dimensionless, >= 0); 0.4 in the paper
+  double mu = 0.4;  ///< Coulomb friction coefficient between bodies (dimensionless, >= 0); 0.4 in the paper
+  /// Friction coefficient against drum and plane walls (dimensionless); negative means "same as mu".
+  /// A smooth wall with the particles' own mu lets a thin charge slip on it as a block.
+  double wall_mu = -1;
   gap_rule rule = gap_rule::predictive;  ///< activity and positive-gap treatment (see above)
+
+  point_state make_point_state(pair_kind kind) const {
+    return {kind == pair_kind::against_wall && wall_mu >= 0 ? wall_mu : mu};
+  }
 
   bool is_active(const local_problem& p, const point_state&) const {
     return detail::unilateral_active(p, rule);
   }
 
-  local_solution solve_local(const local_problem& p, const point_state&) const {
+  local_solution solve_local(const local_problem& p, const point_state& s) const {
     return solve_coulomb_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + p.restitution_shift.t,
-                               p.b_n + detail::unilateral_normal_shift(p), mu);
+                               p.b_n + detail::unilateral_normal_shift(p), s.mu);
   }
 
-  void validate() const { require_non_negative("contact_law.mu", mu); }
+  void validate() const {
+    require_non_negative("contact_law.mu", mu);
+    require_finite("contact_law.wall_mu", wall_mu);
+  }
 };
 
 /// Frictionless unilateral contact (Signorini only): signorini_coulomb with mu = 0, kept as a
@@ -78,6 +92,7 @@ struct frictionless {
 };
 
 static_assert(ContactLaw<signorini_coulomb>);
+static_assert(HasPointStateFactory<signorini_coulomb>);
 static_assert(ContactLaw<frictionless>);
 
 }  // namespace cdbcm::laws
