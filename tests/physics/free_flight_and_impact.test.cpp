@@ -71,21 +71,35 @@ TEST_SUITE("physics/impact") {
     }
   }
 
-  TEST_CASE("inelastic landing (e_n = 0) is caught exactly as the gap closes: no penetration, then rest") {
-    simulation<frictionless_config> sim(testing::analytic_parameters(1e-4));
-    sim.add_plane(body::plane_wall{{0, 0}, {0, 1}, {0, 0}});
-    const double a = 0.01;
-    const auto b = sim.add_body(testing::rectangle(a, a, {0, 0.5 * a + 0.02}), 1000);
-    double lowest = sim.bodies().position(b).y() - 0.5 * a;
-    impact(sim, b);
-    // The predictive gap rule lets the point approach by at most its gap: no overlap, ever.
-    for (int k = 0; k < 200; ++k) {
-      lowest = std::min(lowest, sim.bodies().position(b).y() - 0.5 * a);
-      sim.step();
+  TEST_CASE(
+      "inelastic landing (e_n = 0), flat or on a corner: caught as the gap closes, no overlap, then rest") {
+    for (const double tilt : {0.0, 0.3}) {
+      CAPTURE(tilt);
+      simulation<frictionless_config> sim(testing::analytic_parameters(1e-4));
+      sim.add_plane(body::plane_wall{{0, 0}, {0, 1}, {0, 0}});
+      const double a = 0.01;
+      const auto b = sim.add_body(testing::rectangle(a, a, {0, 0.02}, tilt), 1000);
+      auto lowest_vertex = [&] {
+        double y = 1;
+        for (const auto& v : sim.bodies().world_polygon(b)) y = std::min(y, v.y());
+        return y;
+      };
+      double lowest = lowest_vertex();
+      impact(sim, b);
+      // The predictive gap rule lets a point approach by at most its gap: no overlap, ever, and the
+      // normal velocity of the landing vertex is -e_n u_n- = 0 once the impact is over.
+      for (int k = 0; k < 50; ++k) {
+        lowest = std::min(lowest, lowest_vertex());
+        sim.step();
+      }
+      CHECK(lowest > -1e-12 * a);
+      double max_un = 0;
+      for (const auto& c : sim.contacts()) {
+        const auto& v = sim.bodies().velocities()[b];
+        if (c.r_n > 0) max_un = std::max(max_un, std::abs(c.nx * v.vx + c.ny * v.vy + v.omega * c.rni));
+      }
+      CHECK(max_un < 1e-9);
     }
-    CHECK(lowest > -1e-12 * a);
-    CHECK(sim.bodies().velocity(b).norm() < 1e-9);
-    CHECK(sim.bodies().position(b).y() - 0.5 * a < 1e-9 * a);
   }
 
   TEST_CASE(

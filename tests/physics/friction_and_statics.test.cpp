@@ -126,7 +126,12 @@ TEST_SUITE("physics/statics") {
       }
     double mass = 0;
     for (body::body_index b = 0; b < sim.bodies().size(); ++b) mass += sim.bodies().mass(b);
-    for (int step = 0; step < 10000; ++step) sim.step();
+    double max_penetration = 0;
+    for (int step = 0; step < 10000; ++step) {
+      sim.step();
+      for (const auto& c : sim.contacts()) max_penetration = std::max(max_penetration, -c.gap);
+    }
+    CHECK(max_penetration < 1e-3 * a);
     double base = 0;
     for (body::body_index b = 0; b < sim.bodies().size(); ++b)
       base += testing::impulse_on(sim, b, sim.bodies().ground(), {0, 1});
