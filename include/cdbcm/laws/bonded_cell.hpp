@@ -1,0 +1,97 @@
+#pragma once
+// The Bonded Cell Method contact law: a point of an intact interface between two cells of one
+// particle is cohesive and rigid-plastic (laws/cohesive_local_solver.hpp); once its plastic
+// displacement reaches the distance threshold it breaks irreversibly and behaves as the
+// frictional law Friction from then on (Orozco et al.; Nguyen et al., PRE 2015).
+//
+// Per point, with l_a = l / 2 its share of the interface length and h the time step:
+//   N_c = C_n l_a h,  T_c = beta C_n l_a h                       impulse thresholds
+//   bonded points are always active and have no restitution (w = u+);
+//   while yielding, Delta += h [(1 - theta) u- + theta u+]       plastic relative displacement
+//   break when max(Delta_n, 0)^2 + Delta_t^2 >= epsilon^2         (eps_n^2 + eps_t^2 = eps^2)
+// Delta grows only while the point's final status is yielding, which filters the creep a
+// finite Gauss-Seidel solve would otherwise accumulate at sticking bonds.
+
+#include <cmath>
+#include <string_view>
+
+#include "cdbcm/error.hpp"
+#include "cdbcm/laws/cohesive_local_solver.hpp"
+#include "cdbcm/laws/concepts.hpp"
+#include "cdbcm/laws/signorini_coulomb.hpp"
+
+namespace cdbcm::laws {
+
+template <ContactLaw Friction = signorini_coulomb>
+struct bonded_cell {
+  static constexpr std::string_view name = "bonded_cell";
+
+  struct point_state {
+    bool bonded = false;                        ///< intact cohesive point
+    double length = 0;                          ///< l_a, the interface length this point carries (m)
+    double delta_t = 0;                         ///< plastic tangential displacement (m)
+    double delta_n = 0;                         ///< plastic normal opening (m)
+    typename Friction::point_state friction{};  ///< state of the law that takes over after breaking
+  };
+
+  double c_n = 1e6;       ///< normal (tensile) stress threshold C_n (Pa), >= 0
+  double beta = 1.0;      ///< C_t / C_n, ratio of the shear to the tensile threshold, >= 0
+  double epsilon = 1e-6;  ///< distance threshold (m), > 0
+  double mu = 0.4;        ///< friction coefficient in the Mohr-Coulomb envelope of intact points, >= 0
+  cohesive_envelope envelope = cohesive_envelope::mohr_coulomb;
+  Friction friction{};  ///< law of broken and never-bonded points
+
+  /// State of a point detected by the narrow phase: never bonded.
+  point_state make_point_state(pair_kind kind) const {
+    point_state s;
+    if constexpr (HasPointStateFactory<Friction>) s.friction = friction.make_point_state(kind);
+    return s;
+  }
+
+  /// State of one end of an intact interface of length `interface_length` (m): it carries half.
+  point_state make_bond_point(double interface_length) const {
+    point_state s = make_point_state(pair_kind::between_bodies);
+    s.bonded = true;
+    s.length = 0.5 * interface_length;
+    return s;
+  }
+
+  bool is_active(const local_problem& p, const point_state& s) const {
+    return s.bonded || friction.is_active(p, s.friction);
+  }
+
+  local_solution solve_local(const local_problem& p, const point_state& s) const {
+    if (!s.bonded) return friction.solve_local(p, s.friction);
+    const double n_c = c_n * s.length * p.time_step;
+    const shear_envelope shear = make_shear_envelope(envelope, n_c, beta * n_c, mu);
+    return solve_cohesive_local(p.w_tt, p.w_tn, p.w_nn, p.b_t, p.b_n, n_c, shear);
+  }
+
+  /// End-of-step update of an intact point from its relative velocities at the start and the end
+  /// of the step and its final status. Returns true if the point broke in this step.
+  bool advance(point_state& s, const velocity2& u_minus, const velocity2& u_plus, contact_status status,
+               double h, double theta) const {
+    if (!s.bonded || status != contact_status::yielding) return false;
+    s.delta_t += h * ((1 - theta) * u_minus.t + theta * u_plus.t);
+    s.delta_n += h * ((1 - theta) * u_minus.n + theta * u_plus.n);
+    const double opening = std::max(s.delta_n, 0.0);
+    if (opening * opening + s.delta_t * s.delta_t >= epsilon * epsilon) {
+      s.bonded = false;
+      return true;
+    }
+    return false;
+  }
+
+  void validate() const {
+    require_non_negative("contact_law.c_n", c_n);
+    require_non_negative("contact_law.beta", beta);
+    require_positive("contact_law.epsilon", epsilon);
+    require_non_negative("contact_law.mu", mu);
+    friction.validate();
+  }
+};
+
+static_assert(ContactLaw<bonded_cell<>>);
+static_assert(HasPointStateFactory<bonded_cell<>>);
+
+}  // namespace cdbcm::laws
