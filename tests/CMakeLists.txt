@@ -63,3 +63,86 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   add_test(NAME fuzz/fc2d_reader_replay COMMAND cdbcm_fuzz_fc2d_reader ${CDBCM_FUZZ_INPUTS})
   set_tests_properties(fuzz/fc2d_reader_replay PROPERTIES LABELS fuzz)
 endif()
+
+# ---- compile-time guarantees of the public API (static, odr, compile_fail) ------------------
+# tests/static/*.test.cpp is built by the module glob above (cdbcm_test_static); this block adds
+# the checks that are not doctest binaries. Labels: static, odr, compile_fail.
+set(cdbcm_ct_include_dir "${PROJECT_SOURCE_DIR}/include")
+
+# The umbrella header includes every public header (kept by hand, checked here).
+add_test(NAME static/umbrella_includes_every_public_header
+         COMMAND ${CMAKE_COMMAND} -DCDBCM_INCLUDE_DIR=${cdbcm_ct_include_dir}
+                 -P "${CMAKE_CURRENT_SOURCE_DIR}/static/umbrella_check.cmake")
+set_tests_properties(static/umbrella_includes_every_public_header PROPERTIES LABELS static)
+
+# Self-contained headers: one translation unit per public header, including only that header
+# (twice, so that a missing include guard fails too). Part of the default build, so a header
+# that needs an include it does not have breaks `cmake --build`.
+file(GLOB_RECURSE cdbcm_ct_public_headers CONFIGURE_DEPENDS RELATIVE "${cdbcm_ct_include_dir}"
+     "${cdbcm_ct_include_dir}/cdbcm/*.hpp")
+list(FILTER cdbcm_ct_public_headers EXCLUDE REGEX "/detail/")
+# Headers known not to be self-contained would be listed here, each with the reason; none are.
+set(cdbcm_ct_not_self_contained "")
+list(REMOVE_ITEM cdbcm_ct_public_headers ${cdbcm_ct_not_self_contained})
+set(cdbcm_ct_header_sources "")
+foreach(cdbcm_ct_header IN LISTS cdbcm_ct_public_headers)
+  string(REGEX REPLACE "[/.]" "_" cdbcm_ct_stem "${cdbcm_ct_header}")
+  set(cdbcm_ct_source "${CMAKE_CURRENT_BINARY_DIR}/self_contained/${cdbcm_ct_stem}.cpp")
+  # file(CONFIGURE) rewrites only on change, so reconfiguring does not rebuild every unit.
+  file(CONFIGURE OUTPUT "${cdbcm_ct_source}" CONTENT "#include \"${cdbcm_ct_header}\"\n#include \"${cdbcm_ct_header}\"\n" @ONLY)
+  list(APPEND cdbcm_ct_header_sources "${cdbcm_ct_source}")
+endforeach()
+add_library(cdbcm_self_contained_headers OBJECT ${cdbcm_ct_header_sources})
+target_link_libraries(cdbcm_self_contained_headers PRIVATE cdbcm_dev)
+
+# ODR: two translation units including the umbrella header, linked into one program.
+add_executable(cdbcm_test_odr "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_a.cpp"
+               "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_b.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_main.cpp")
+target_link_libraries(cdbcm_test_odr PRIVATE cdbcm_dev)
+add_test(NAME odr/two_translation_units COMMAND cdbcm_test_odr)
+set_tests_properties(odr/two_translation_units PROPERTIES LABELS odr)
+
+# Compile-fail: each file must be rejected with a diagnostic naming the unmet requirement. The
+# command line comes from the targets' include directories, so a fresh machine needs nothing
+# else; the flags go through a response file because they are only known at generate time.
+set(cdbcm_ct_flags_file "${CMAKE_CURRENT_BINARY_DIR}/compile_fail/flags_$<CONFIG>.rsp")
+set(cdbcm_ct_eigen_dirs "$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>")
+set(cdbcm_ct_boost_dirs "$<TARGET_PROPERTY:Boost::headers,INTERFACE_INCLUDE_DIRECTORIES>")
+file(GENERATE OUTPUT "${cdbcm_ct_flags_file}" CONTENT
+"-std=c++20
+-fsyntax-only
+\"-I${cdbcm_ct_include_dir}\"
+$<$<BOOL:${cdbcm_ct_eigen_dirs}>:\"-I$<JOIN:${cdbcm_ct_eigen_dirs},\"\n\"-I>\">
+$<$<BOOL:${cdbcm_ct_boost_dirs}>:\"-I$<JOIN:${cdbcm_ct_boost_dirs},\"\n\"-I>\">
+")
+set(cdbcm_ct_driver "${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/run_compile_fail.cmake")
+# name | regexes the diagnostic must match, separated by @@; the last one is GCC-specific
+set(cdbcm_ct_cases
+  "config_missing_sweep_order|SimulatorConfig@@typename C::sweep_order' is invalid"
+  "law_missing_name|SimulatorConfig@@ContactLaw@@required expression 'L::name' is invalid"
+  "law_solve_local_wrong_type|SimulatorConfig@@ContactLaw@@'law.solve_local\\(p, s\\)' does not satisfy return-type-requirement"
+  "restitution_shift_wrong_argument|SimulatorConfig@@RestitutionRule@@'rule.shift\\(u_minus\\)' is invalid"
+  "sweep_missing_arrange|SimulatorConfig@@SweepOrder@@'order.arrange\\(indices, sweep\\)' is invalid"
+  "tessellation_missing_validate|bad_generator must model TessellationGenerator@@'gen.validate\\(\\)' is invalid")
+foreach(cdbcm_ct_case IN LISTS cdbcm_ct_cases)
+  string(FIND "${cdbcm_ct_case}" "|" cdbcm_ct_bar)
+  string(SUBSTRING "${cdbcm_ct_case}" 0 ${cdbcm_ct_bar} cdbcm_ct_name)
+  math(EXPR cdbcm_ct_bar "${cdbcm_ct_bar} + 1")
+  string(SUBSTRING "${cdbcm_ct_case}" ${cdbcm_ct_bar} -1 cdbcm_ct_expect)
+  # The last regex quotes GCC's wording of the unmet requirement; other compilers are held to the
+  # concept names (or static_assert message) only.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    string(REGEX REPLACE "@@[^@]*$" "" cdbcm_ct_expect "${cdbcm_ct_expect}")
+  endif()
+  add_test(NAME compile_fail/${cdbcm_ct_name}
+           COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} -DFLAGS_FILE=${cdbcm_ct_flags_file}
+                   -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/${cdbcm_ct_name}.cpp "-DEXPECT=${cdbcm_ct_expect}"
+                   -P "${cdbcm_ct_driver}")
+  set_tests_properties(compile_fail/${cdbcm_ct_name} PROPERTIES LABELS compile_fail)
+endforeach()
+add_test(NAME compile_fail/config_ok
+         COMMAND ${CMAKE_COMMAND} -DCOMPILER=${CMAKE_CXX_COMPILER} -DFLAGS_FILE=${cdbcm_ct_flags_file}
+                 -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/config_ok.cpp -DSHOULD_COMPILE=ON
+                 -P "${cdbcm_ct_driver}")
+set_tests_properties(compile_fail/config_ok PROPERTIES LABELS compile_fail)
+# ---- end of compile-time guarantees block ----------------------------------------------------
