@@ -18,6 +18,8 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "cdbcm/body/body_store.hpp"
@@ -58,7 +60,19 @@ struct simulation_parameters {
 };
 
 /// Where a contact point comes from; used to split observables by contact class.
-enum class contact_source : std::uint8_t { body_body, drum, plane };
+enum class contact_source : std::uint8_t { body_body, drum, plane, bond };
+
+/// How an interface point failed: by opening (|Delta_n| >= |Delta_t|) or by sliding.
+enum class breakage_mode : std::uint8_t { tension, shear };
+
+/// One bonded point reaching its distance threshold.
+struct breakage_event {
+  double time = 0;                ///< end of the step in which it broke (s)
+  geometry::vec2 position{0, 0};  ///< x_c at the step's intermediate configuration (m)
+  body::body_index cell_i = 0, cell_j = 0;
+  std::uint32_t bond = 0;  ///< index of the bond (add_bond's return value)
+  breakage_mode mode = breakage_mode::tension;
+};
 
 struct contact_info {
   solver::contact_key key;
@@ -82,6 +96,7 @@ struct step_report {
   /// Active points that were already separating at the start of the step (u_n- > 0) and carried
   /// a compressive impulse: the theta scheme may credit them a small O(h) positive work.
   std::uint32_t separating_points = 0;
+  std::uint32_t broken_points = 0;  ///< bonded points that broke in this step
   // Wall-clock time spent in each stage (s), for profiling and the benchmarks' counters.
   double detection_seconds = 0, prepare_seconds = 0, solve_seconds = 0;
 };
@@ -124,6 +139,46 @@ class simulation {
     planes_.push_back(plane);
     return planes_.size() - 1;
   }
+
+  /// Glues bodies a and b along their shared side with end points p and q (world coordinates at the
+  /// current configuration): one interface of length |q - p| with a bonded point at each end
+  /// (available when the contact law models laws::BondingLaw). While the bond lives, the pair is
+  /// left out of the generic contact detection. Returns the bond index.
+  std::uint32_t add_bond(body::body_index a, body::body_index b, const geometry::vec2& p,
+                         const geometry::vec2& q) requires laws::BondingLaw<law_type> {
+    if (a >= bodies_.size() || b >= bodies_.size() || a == b)
+      throw input_error("bond.bodies", "needs two different existing bodies, got " + std::to_string(a) +
+                                           " and " + std::to_string(b));
+    require_finite("bond.p.x", p.x());
+    require_finite("bond.p.y", p.y());
+    require_finite("bond.q.x", q.x());
+    require_finite("bond.q.y", q.y());
+    const double length = (q - p).norm();
+    require_positive("bond.length", length);
+    // Normal of the side as seen from b (the antagonist), pointing towards a.
+    geometry::vec2 n = geometry::perp(q - p) / length;
+    if (n.dot(bodies_.position(a) - bodies_.position(b)) < 0) n = -n;
+    const geometry::mat2 to_a = geometry::rotation(-bodies_.angle(a)),
+                         to_b = geometry::rotation(-bodies_.angle(b));
+    const auto index = static_cast<std::uint32_t>(bonds_.size());
+    bonds_.push_back({a, b, length, true});
+    for (const geometry::vec2& x : {p, q}) {
+      bond_points_.push_back({to_a * (x - bodies_.position(a)), to_b * (x - bodies_.position(b)), to_b * n,
+                              law_.make_bond_point(length)});
+    }
+    excluded_pairs_.insert(solver::pair_key(std::min(a, b), std::max(a, b)));
+    return index;
+  }
+
+  /// Number of bonds ever added, and whether bond k still has an intact point.
+  std::size_t bond_count() const { return bonds_.size(); }
+  bool bond_alive(std::uint32_t k) const { return bonds_[k].alive; }
+  /// State of point `end` (0 or 1) of bond k.
+  const point_state& bond_point_state(std::uint32_t k, int end) const {
+    return bond_points_[2 * k + end].state;
+  }
+  /// Every bonded point that broke so far, in order.
+  std::span<const breakage_event> breakage_events() const { return events_; }
 
   body::body_store& bodies() { return bodies_; }
   const body::body_store& bodies() const { return bodies_; }
@@ -207,6 +262,8 @@ class simulation {
     report.solve = solver::nlgs_solve<law_type, sweep_type>(rows_, states_, status_, active_, vel, law_,
                                                             sweep_, theta * h, h, params_.solver,
                                                             impulse_floor_, velocity_floor_, work_);
+    just_broke_.assign(rows_.size(), 0);
+    advance_bonds(report);
     remember_impulses();
     account_energy(report);
     const auto t3 = clock::now();
@@ -247,6 +304,8 @@ class simulation {
     manifold_cache_next_.reset(neighbours_.pairs().size());
     for (const auto& [a, b] : neighbours_.pairs()) {
       if (!bodies_.is_dynamic(a) && !bodies_.is_dynamic(b)) continue;
+      // A bonded pair is handled by its bond points only (no double constraint at gap 0).
+      if (!excluded_pairs_.empty() && excluded_pairs_.contains(solver::pair_key(a, b))) continue;
       const solver::contact_key pair{solver::pair_key(a, b), 0};
       const contact::pair_manifold* previous = manifold_cache_.find(pair);
       const contact::pair_manifold m = contact::collide_polygons(view(a), view(b), alert, previous);
@@ -285,7 +344,60 @@ class simulation {
                      w);
       }
     }
+    push_bond_points();
     return rebuilt;
+  }
+
+  // Bonded points are persistent: their frame is rebuilt each step from the material points
+  // stored in both bodies' frames, at the intermediate configuration.
+  void push_bond_points() {
+    for (std::uint32_t k = 0; k < bonds_.size(); ++k) {
+      const auto& bond = bonds_[k];
+      if (!bond.alive) continue;
+      const geometry::mat2 ra = geometry::rotation(phi_mid_[bond.a]),
+                           rb = geometry::rotation(phi_mid_[bond.b]);
+      for (std::uint32_t e = 0; e < 2; ++e) {
+        const auto& bp = bond_points_[2 * k + e];
+        const geometry::vec2 xi = ra * bp.local_a + q_mid_[bond.a], xj = rb * bp.local_b + q_mid_[bond.b];
+        const geometry::vec2 n = rb * bp.normal_b;
+        const contact::contact_point point{0.5 * (xi + xj), n, (xi - xj).dot(n), 0x80000000u | (2 * k + e)};
+        const solver::contact_key key{solver::pair_key(std::min(bond.a, bond.b), std::max(bond.a, bond.b)),
+                                      point.feature};
+        push_point(point, bond.a, bond.b, key, contact_source::bond, 2 * k + e);
+      }
+    }
+  }
+
+  // End-of-step update of the bonded points; a bond whose two points broke is deleted and its
+  // pair returns to the generic detection.
+  void advance_bonds(step_report& report) {
+    if constexpr (laws::BondingLaw<law_type>) {
+      const auto vel = bodies_.velocities();
+      const double h = params_.time_step, theta = params_.theta;
+      for (std::size_t a = 0; a < rows_.size(); ++a) {
+        if (infos_[a].source != contact_source::bond) continue;
+        auto& bp = bond_points_[infos_[a].wall];
+        if (!law_type::is_bonded(bp.state)) continue;
+        const auto& c = rows_[a];
+        const laws::velocity2 u_plus = solver::relative_velocity(c, vel[c.i], vel[c.j]);
+        const laws::velocity2 u_minus =
+            solver::relative_velocity(c, velocity_minus_[c.i], velocity_minus_[c.j]);
+        if (!law_.advance(bp.state, u_minus, u_plus, status_[a], h, theta)) continue;
+        ++report.broken_points;
+        just_broke_[a] = 1;
+        const std::uint32_t k = infos_[a].wall / 2;
+        const breakage_mode mode = std::abs(bp.state.delta_n) >= std::abs(bp.state.delta_t)
+                                       ? breakage_mode::tension
+                                       : breakage_mode::shear;
+        events_.push_back({time_ + h, infos_[a].position, c.i, c.j, k, mode});
+        if (!law_type::is_bonded(bond_points_[2 * k].state) &&
+            !law_type::is_bonded(bond_points_[2 * k + 1].state)) {
+          bonds_[k].alive = false;
+          excluded_pairs_.erase(
+              solver::pair_key(std::min(bonds_[k].a, bonds_[k].b), std::max(bonds_[k].a, bonds_[k].b)));
+        }
+      }
+    }
   }
 
   contact::polygon_view view(body::body_index b) const {
@@ -328,7 +440,9 @@ class simulation {
     for (std::size_t a = 0; a < m; ++a) {
       auto& c = rows_[a];
       const auto& info = infos_[a];
-      if constexpr (laws::HasPointStateFactory<law_type>)
+      if (info.source == contact_source::bond)
+        states_[a] = bond_points_[info.wall].state;
+      else if constexpr (laws::HasPointStateFactory<law_type>)
         states_[a] =
             law_.make_point_state(info.source == contact_source::body_body ? laws::pair_kind::between_bodies
                                                                            : laws::pair_kind::against_wall);
@@ -401,7 +515,10 @@ class simulation {
     impulses_.reset(active_.size());
     for (const std::uint32_t a : active_) {
       const auto& c = rows_[a];
-      if (c.r_t != 0 || c.r_n != 0) impulses_.insert(infos_[a].key, {c.r_t, c.r_n});
+      // A point that just broke restarts as a frictional contact from its compressive part only.
+      const laws::impulse2 r =
+          just_broke_[a] ? laws::impulse2{0, std::max(c.r_n, 0.0)} : laws::impulse2{c.r_t, c.r_n};
+      if (r.t != 0 || r.n != 0) impulses_.insert(infos_[a].key, r);
     }
   }
 
@@ -430,6 +547,21 @@ class simulation {
   solver::nlgs_workspace work_;
   solver::contact_table<laws::impulse2> impulses_;
   solver::contact_table<contact::pair_manifold> manifold_cache_, manifold_cache_next_;
+  struct bond_record {
+    body::body_index a, b;  ///< candidate and antagonist
+    double length;          ///< interface length (m)
+    bool alive;
+  };
+  struct bond_point_record {
+    geometry::vec2 local_a, local_b;  ///< the material point in a's and in b's frame
+    geometry::vec2 normal_b;          ///< interface normal in b's frame, pointing towards a
+    point_state state;
+  };
+  std::vector<bond_record> bonds_;
+  std::vector<bond_point_record> bond_points_;
+  std::unordered_set<std::uint64_t> excluded_pairs_;
+  std::vector<breakage_event> events_;
+  std::vector<std::uint8_t> just_broke_;
   double impulse_floor_ = 0;
   double velocity_floor_ = 0;
 };

@@ -56,6 +56,8 @@ struct bonded_cell {
     return s;
   }
 
+  static bool is_bonded(const point_state& s) { return s.bonded; }
+
   bool is_active(const local_problem& p, const point_state& s) const {
     return s.bonded || friction.is_active(p, s.friction);
   }
@@ -93,5 +95,6 @@ struct bonded_cell {
 
 static_assert(ContactLaw<bonded_cell<>>);
 static_assert(HasPointStateFactory<bonded_cell<>>);
+static_assert(BondingLaw<bonded_cell<>>);
 
 }  // namespace cdbcm::laws

@@ -39,6 +39,20 @@ concept ContactLaw = std::copyable<L> && std::default_initializable<L> && requir
   law.validate();
 };
 
+/// A contact law that can hold persistent bonds (the Bonded Cell Method). On top of ContactLaw:
+///  (B1) law.make_bond_point(interface_length) -> point_state: one end of an intact interface of that
+///       length (m);
+///  (B2) L::is_bonded(state) -> bool: whether the point is still intact;
+///  (B3) law.advance(state, u_minus, u_plus, status, h, theta) -> bool: the end-of-step update of an
+///       intact point from its relative velocities and final status; true when it broke in this step.
+template <class L>
+concept BondingLaw = ContactLaw<L> &&
+    requires(const L& law, typename L::point_state& s, const velocity2& u, contact_status status, double x) {
+  { law.make_bond_point(x) } -> std::same_as<typename L::point_state>;
+  { L::is_bonded(s) } -> std::same_as<bool>;
+  { law.advance(s, u, u, status, x, x) } -> std::same_as<bool>;
+};
+
 /// Whether L provides the optional requirement (7) of ContactLaw.
 template <class L>
 concept HasPointStateFactory = requires(const L& law, pair_kind kind) {

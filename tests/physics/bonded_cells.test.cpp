@@ -1,0 +1,140 @@
+// Two bonded cells (the Bonded Cell Method's interface): rigid below the thresholds, plastic
+// flow at them, irreversible failure at the distance threshold, friction afterwards.
+// Square cells of side a = d_cell = 5e-4 m (l = a), C_n = 1 MPa, rho = 2030 kg/m^3
+// (m = 5.075e-4 kg/m); cell B is kinematic and still, and a uniform body force on A stands for
+// the pull (gravity acts on the dynamic cell A only).
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "cdbcm/laws/bonded_cell.hpp"
+#include "cdbcm/simulation.hpp"
+#include "physics_support.hpp"
+
+using namespace cdbcm;
+using geometry::vec2;
+
+namespace {
+struct bcm_config : default_config {
+  using contact_law = laws::bonded_cell<>;
+};
+
+constexpr double side = 5e-4, c_n = 1e6, epsilon = 1e-6, rho = 2030;
+
+struct pair_scene {
+  simulation<bcm_config> sim;
+  body::body_index a = 0, b = 0;
+  double mass = 0;
+};
+
+// Cell A of width `width` and height `height` sits on top of cell B (a square); `force` (N/m)
+// acts on A's centre.
+pair_scene make_pair(const vec2& force, double h, double width = side, double height = side) {
+  simulation_parameters p;
+  p.time_step = h;
+  p.alert_distance = 1e-5;
+  p.verlet_skin = 1e-5;
+  p.solver.tolerance = 1e-10;
+  p.solver.max_iterations = 2000;
+  p.solver.check_every = 1;
+  const double mass = rho * width * height;
+  p.gravity = force / mass;
+  laws::bonded_cell<> law;
+  law.c_n = c_n;
+  law.epsilon = epsilon;
+  pair_scene s{simulation<bcm_config>(p, law), 0, 0, mass};
+  s.b = s.sim.add_kinematic_body(testing::rectangle(width, side, {0, -side / 2}), {0, 0});
+  s.a = s.sim.add_body(testing::rectangle(width, height, {0, height / 2}), rho);
+  s.sim.add_bond(s.a, s.b, {-width / 2, 0}, {width / 2, 0});
+  return s;
+}
+
+double bond_normal_force(const simulation<bcm_config>& sim, int end) {
+  int seen = 0;
+  for (std::size_t k = 0; k < sim.contacts().size(); ++k)
+    if (sim.contact_infos()[k].source == contact_source::bond && seen++ == end)
+      return sim.contacts()[k].r_n / sim.parameters().time_step;
+  return std::nan("");
+}
+}  // namespace
+
+TEST_SUITE("physics/bonded_cells") {
+  TEST_CASE("a pull below C_n l is carried rigidly, each point taking half of it") {
+    auto s = make_pair({0, 400.0}, 1e-7);  // 400 N/m < C_n l = 500 N/m
+    for (int k = 0; k < 200; ++k) s.sim.step();
+    CHECK(s.sim.bodies().velocity(s.a).norm() < 1e-12);
+    CHECK(s.sim.bond_alive(0));
+    CHECK(bond_normal_force(s.sim, 0) == doctest::Approx(-200.0).epsilon(1e-6));
+    CHECK(bond_normal_force(s.sim, 1) == doctest::Approx(-200.0).epsilon(1e-6));
+    CHECK(s.sim.breakage_events().empty());
+  }
+
+  TEST_CASE(
+      "a pull above C_n l opens the interface at a = (F - C_n l)/m and breaks it at the distance threshold") {
+    const double force = 1000.0, h = 1e-8;
+    auto s = make_pair({0, force}, h);
+    const double accel = (force - c_n * side) / s.mass;                             // 9.85e5 m/s^2
+    const double t_break = std::sqrt(2 * epsilon * s.mass / (force - c_n * side));  // 1.42e-6 s
+    double dissipated = 0;
+    int step_of_break = -1;
+    for (int k = 0; k < 400 && step_of_break < 0; ++k) {
+      const auto r = s.sim.step();
+      dissipated -= r.contact_work;
+      if (k == 50) {
+        // While yielding, both points sit at their tensile threshold and A accelerates uniformly.
+        CHECK(bond_normal_force(s.sim, 0) == doctest::Approx(-c_n * side / 2).epsilon(1e-9));
+        CHECK(s.sim.bodies().velocity(s.a).y() == doctest::Approx(accel * s.sim.time()).epsilon(1e-6));
+      }
+      if (r.broken_points > 0) step_of_break = k;
+    }
+    REQUIRE(step_of_break >= 0);
+    CHECK(s.sim.breakage_events().size() == 2);  // both points, in the same step (symmetric pull)
+    CHECK(s.sim.breakage_events()[0].mode == breakage_mode::tension);
+    CHECK_FALSE(s.sim.bond_alive(0));
+    MESSAGE("break after " << s.sim.time() << " s, analytic " << t_break << " s");
+    CHECK(std::abs(s.sim.time() - t_break) <= 1.5 * h);
+    // The work dissipated in the interface is its fracture energy C_n l epsilon = 5e-4 J/m.
+    CHECK(dissipated == doctest::Approx(c_n * side * epsilon).epsilon(0.02));
+    // Afterwards nothing holds A: it accelerates at F/m.
+    const double v0 = s.sim.bodies().velocity(s.a).y();
+    for (int k = 0; k < 20; ++k) s.sim.step();
+    CHECK((s.sim.bodies().velocity(s.a).y() - v0) / (20 * h) ==
+          doctest::Approx(force / s.mass).epsilon(1e-6));
+  }
+
+  TEST_CASE(
+      "shear: static below C_t l + mu P, sliding and breaking above it, then Coulomb friction mu P only") {
+    // A flat cell (5e-4 x 1e-4 m) so that the moment of the tangential pull about the interface
+    // never puts a point in tension: the points slide together.
+    const double width = side, height = 1e-4, pressure = 200.0, mu = 0.4;
+    const double threshold = c_n * side + mu * pressure;  // beta = 1: 500 + 0.4 P N/m
+    SUBCASE("below the threshold") {
+      auto s = make_pair({0.9 * threshold, -pressure}, 1e-7, width, height);
+      for (int k = 0; k < 200; ++k) s.sim.step();
+      CHECK(s.sim.bodies().velocity(s.a).norm() < 1e-12);
+      CHECK(s.sim.bond_alive(0));
+    }
+    SUBCASE("above the threshold") {
+      const double pull = 2 * threshold, h = 1e-8;
+      auto s = make_pair({pull, -pressure}, h, width, height);
+      int steps = 0;
+      while (s.sim.bond_alive(0) && steps < 5000) {
+        s.sim.step();
+        ++steps;
+        if (steps == 20)
+          CHECK(s.sim.bodies().velocity(s.a).x() ==
+                doctest::Approx((pull - threshold) / s.mass * s.sim.time()).epsilon(1e-6));
+      }
+      REQUIRE_FALSE(s.sim.bond_alive(0));
+      CHECK(s.sim.breakage_events()[0].mode == breakage_mode::shear);
+      // Broken at a tangential slip of epsilon: t = sqrt(2 eps m / (F_t - threshold)).
+      const double t_break = std::sqrt(2 * epsilon * s.mass / (pull - threshold));
+      CHECK(std::abs(s.sim.time() - t_break) <= 1.5 * h);
+      // Then only friction mu P resists: a = (F_t - mu P) / m.
+      const double v0 = s.sim.bodies().velocity(s.a).x(), t0 = s.sim.time();
+      for (int k = 0; k < 50; ++k) s.sim.step();
+      CHECK((s.sim.bodies().velocity(s.a).x() - v0) / (s.sim.time() - t0) ==
+            doctest::Approx((pull - mu * pressure) / s.mass).epsilon(1e-3));
+    }
+  }
+}
