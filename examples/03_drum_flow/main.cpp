@@ -6,7 +6,6 @@
 //   bodies_NNN.csv  body, x, y, angle, vx, vy, omega at each snapshot
 // Usage: 03_drum_flow [--particles N] [--revolutions R] [--balls N] [--time-step H] [--wall-mu MU]
 // [--output-dir DIR]
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,26 +19,6 @@
 #include "cdbcm_scenarios/drum_fill.hpp"
 
 namespace {
-double bed_angle_degrees(const cdbcm::body::body_store& b, std::size_t first, std::size_t last) {
-  using cdbcm::geometry::vec2;
-  vec2 mean(0, 0);
-  double total = 0;
-  for (std::size_t k = first; k < last; ++k) {
-    mean += b.area(k) * b.position(k);
-    total += b.area(k);
-  }
-  mean /= total;
-  cdbcm::geometry::mat2 cov = cdbcm::geometry::mat2::Zero();
-  for (std::size_t k = first; k < last; ++k) {
-    const vec2 d = b.position(k) - mean;
-    cov += b.area(k) * d * d.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<cdbcm::geometry::mat2> eig(cov);
-  vec2 axis = eig.eigenvectors().col(1);
-  if (axis.x() < 0) axis = -axis;
-  return std::atan2(axis.y(), axis.x()) * 180 / std::numbers::pi;
-}
-
 void write_bodies(const std::filesystem::path& file, const cdbcm::body::body_store& b) {
   const auto tmp = file.string() + ".tmp";
   {
@@ -88,12 +67,8 @@ int main(int argc, char** argv) {
   }
   std::filesystem::create_directories(out);
 
-  cdbcm::simulation_parameters params;
+  cdbcm::simulation_parameters params = cdbcm::scenarios::drum_flow_parameters();
   params.time_step = time_step;
-  params.alert_distance = 2e-4;
-  params.verlet_skin = 5e-4;
-  params.solver.tolerance = 1e-4;
-  params.solver.max_iterations = 200;
   cdbcm::simulation<> sim(params, cdbcm::laws::signorini_coulomb{.mu = 0.4, .wall_mu = wall_mu});
   cdbcm::scenarios::drum_fill_spec spec;
   spec.particles = particles;
@@ -128,7 +103,7 @@ int main(int argc, char** argv) {
     unconverged += r.solve.converged ? 0 : 1;
     const double rev = sim.time() / period;
     if (k % std::max(1L, steps / samples) == 0) {
-      const double angle = bed_angle_degrees(bodies, balls, bodies.size());
+      const double angle = cdbcm::scenarios::bed_angle_degrees(bodies, balls, bodies.size());
       if (rev >= 1.0) {
         angle_sum += angle;
         ++angle_count;

@@ -2,15 +2,18 @@
 // Scene builders shared by tests, benchmarks and examples (not part of the installed library):
 // a drum filled with unbreakable polygons placed on a lattice without overlap.
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
 
+#include "cdbcm/body/body_store.hpp"
 #include "cdbcm/body/walls.hpp"
 #include "cdbcm/geometry/regular_polygon.hpp"
 #include "cdbcm/random.hpp"
+#include "cdbcm/simulation.hpp"
 
 namespace cdbcm::scenarios {
 
@@ -79,6 +82,40 @@ void fill_drum(Simulation& sim, const drum_fill_spec& spec) {
     ++placed;
   }
   if (placed < spec.particles) throw std::invalid_argument("drum_fill: particles do not fit in the drum");
+}
+
+/// Settings for drum-flow runs of unbreakable particles: h = 5e-4 s, alert distance 0.2 mm, skin
+/// 0.5 mm, tolerance 1e-4 and at most 200 sweeps per step.
+inline simulation_parameters drum_flow_parameters() {
+  simulation_parameters p;
+  p.time_step = 5e-4;
+  p.alert_distance = 2e-4;
+  p.verlet_skin = 5e-4;
+  p.solver.tolerance = 1e-4;
+  p.solver.max_iterations = 200;
+  return p;
+}
+
+/// Angle (degrees) of the major axis of the area-weighted cloud of the centres of bodies
+/// [first, last): for a drum filled to less than half, the bed is a circular segment whose major
+/// axis is parallel to its free surface, so this is the free-surface angle.
+inline double bed_angle_degrees(const body::body_store& b, std::size_t first, std::size_t last) {
+  geometry::vec2 mean(0, 0);
+  double total = 0;
+  for (std::size_t k = first; k < last; ++k) {
+    mean += b.area(k) * b.position(k);
+    total += b.area(k);
+  }
+  mean /= total;
+  geometry::mat2 cov = geometry::mat2::Zero();
+  for (std::size_t k = first; k < last; ++k) {
+    const geometry::vec2 d = b.position(k) - mean;
+    cov += b.area(k) * d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<geometry::mat2> eig(cov);
+  geometry::vec2 axis = eig.eigenvectors().col(1);
+  if (axis.x() < 0) axis = -axis;
+  return std::atan2(axis.y(), axis.x()) * 180 / std::numbers::pi;
 }
 
 }  // namespace cdbcm::scenarios

@@ -2,7 +2,6 @@
 // centrifugal term; a charge of 500 pentagons settles into a cascading flow with a stable angle.
 #include <doctest/doctest.h>
 
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <numbers>
 
@@ -14,27 +13,9 @@ using namespace cdbcm;
 using geometry::vec2;
 
 namespace {
-/// Angle (degrees) of the major axis of the cloud of body centres: for a drum filled to less
-/// than half, the bed is a circular segment whose major axis is parallel to its free surface.
 template <class Sim>
 double bed_angle_degrees(const Sim& sim) {
-  const auto& b = sim.bodies();
-  vec2 mean(0, 0);
-  double total = 0;
-  for (body::body_index k = 0; k < b.size(); ++k) {
-    mean += b.area(k) * b.position(k);
-    total += b.area(k);
-  }
-  mean /= total;
-  geometry::mat2 cov = geometry::mat2::Zero();
-  for (body::body_index k = 0; k < b.size(); ++k) {
-    const vec2 d = b.position(k) - mean;
-    cov += b.area(k) * d * d.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<geometry::mat2> eig(cov);
-  vec2 axis = eig.eigenvectors().col(1);
-  if (axis.x() < 0) axis = -axis;
-  return std::atan2(axis.y(), axis.x()) * 180 / std::numbers::pi;
+  return scenarios::bed_angle_degrees(sim.bodies(), 0, sim.bodies().size());
 }
 }  // namespace
 
@@ -93,12 +74,7 @@ TEST_SUITE("physics/drum") {
   }
 
   TEST_CASE("a charge of 300 pentagons is lifted by the turning drum and cascades down its free surface") {
-    simulation_parameters p;
-    p.time_step = 5e-4;
-    p.alert_distance = 2e-4;
-    p.verlet_skin = 5e-4;
-    p.solver.tolerance = 1e-4;
-    p.solver.max_iterations = 200;
+    const simulation_parameters p = scenarios::drum_flow_parameters();
     simulation<> sim(p, laws::signorini_coulomb{0.4});
     scenarios::drum_fill_spec spec;
     spec.particles = 300;
@@ -137,12 +113,7 @@ TEST_SUITE("physics/drum") {
     // slips on the wall as a block and surges: the wall slip angle (26 deg, test above) is below the
     // dynamic angle of the bed. wall_mu = 0.8 locks the charge to the wall, as lifters or a rough
     // liner do, and the bed cascades.
-    simulation_parameters p;
-    p.time_step = 5e-4;
-    p.alert_distance = 2e-4;
-    p.verlet_skin = 5e-4;
-    p.solver.tolerance = 1e-4;
-    p.solver.max_iterations = 200;
+    const simulation_parameters p = scenarios::drum_flow_parameters();
     simulation<> sim(p, laws::signorini_coulomb{.mu = 0.4, .wall_mu = 0.8});
     scenarios::drum_fill_spec spec;
     spec.particles = 500;
