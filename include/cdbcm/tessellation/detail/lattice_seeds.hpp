@@ -54,7 +54,7 @@ inline void triangular_lattice_nodes(const geometry::convex_polygon& parent, dou
 /// redrawing up to `max_tries` times while the point is outside `parent` or closer than
 /// `min_distance` (m) to a seed already placed; a node without an acceptable draw gets no seed.
 /// With radius 0 every node is its own seed (lattice nodes are a apart, more than min_distance).
-inline void perturb_seeds(const geometry::convex_polygon& parent, std::vector<geometry::vec2> const& nodes,
+inline void perturb_seeds(const geometry::convex_polygon& parent, const std::vector<geometry::vec2>& nodes,
                           double radius, double min_distance, int max_tries, rng& g,
                           std::vector<geometry::vec2>& seeds) {
   seeds.clear();
