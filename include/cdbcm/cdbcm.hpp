@@ -46,4 +46,7 @@
 #include "cdbcm/solver/sweep/shuffled.hpp"
 #include "cdbcm/solver/warm_start.hpp"
 #include "cdbcm/tessellation/concepts.hpp"
+#include "cdbcm/tessellation/lattice.hpp"
+#include "cdbcm/tessellation/shared_sides.hpp"
+#include "cdbcm/tessellation/voronoi.hpp"
 #include "cdbcm/version.hpp"

@@ -1,4 +1,4 @@
-// No simulation takes a tessellation generator yet, so the concept is checked the way a user's
+// No simulation takes a tessellation generator as a policy, so the concept is checked the way a user's
 // own code would: a static_assert with a message.
 #include <cstdint>
 #include <string_view>

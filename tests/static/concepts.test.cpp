@@ -34,6 +34,10 @@ static_assert(!HasPointStateFactory<cdbcm::laws::frictionless>);
 // frictional law it wraps.
 static_assert(ContactLaw<cdbcm::laws::bonded_cell<>>);
 static_assert(ContactLaw<cdbcm::laws::bonded_cell<cdbcm::laws::frictionless>>);
+// Only a law that keeps bonds may be given bonded points.
+static_assert(cdbcm::laws::BondingLaw<cdbcm::laws::bonded_cell<>>);
+static_assert(!cdbcm::laws::BondingLaw<cdbcm::laws::signorini_coulomb>);
+static_assert(!cdbcm::laws::BondingLaw<cdbcm::laws::frictionless>);
 
 static_assert(RestitutionRule<cdbcm::restitution::weighted_mean>);
 static_assert(RestitutionRule<cdbcm::restitution::none>);
@@ -227,7 +231,10 @@ struct sweep_not_copyable {  // (1)
 };
 static_assert(!SweepOrder<sweep_not_copyable>);
 
-// No tessellation generator ships yet; the concept is checked against local models.
+static_assert(TessellationGenerator<cdbcm::tessellation::voronoi>);
+static_assert(TessellationGenerator<cdbcm::tessellation::lattice>);
+
+// Local models of the tessellation family, one requirement broken at a time.
 struct tessellation_ok {
   static constexpr std::string_view name = "tessellation_ok";
   std::vector<cdbcm::geometry::convex_polygon> tessellate(const cdbcm::geometry::convex_polygon& parent,
@@ -327,6 +334,7 @@ TEST_SUITE("static/concepts") {
     CHECK(cdbcm::solver::sweep::forward::name != cdbcm::solver::sweep::alternating::name);
     CHECK(cdbcm::solver::sweep::forward::name != cdbcm::solver::sweep::shuffled::name);
     CHECK(cdbcm::solver::sweep::alternating::name != cdbcm::solver::sweep::shuffled::name);
+    CHECK(cdbcm::tessellation::voronoi::name != cdbcm::tessellation::lattice::name);
   }
 
   TEST_CASE("a config derived from default_config builds a simulation with its swapped policy") {
