@@ -105,14 +105,9 @@ TEST_SUITE("physics/conservation") {
       MESSAGE("e = " << e << ": worst relative rise in one step " << worst_rise << ", identity error "
                      << worst_identity << ", steps with separating active points " << flagged);
       CHECK(worst_identity <= 1e-10);
-      if (e < 1) {
-        // Dissipative contacts: the energy never rises beyond the solver tolerance.
-        CHECK(worst_rise <= 1e-6);
-      } else {
-        // Perfectly elastic: only points that were already separating when the step began can
-        // be credited the O(h) work of the theta scheme (flagged, as expected).
-        CHECK(worst_unflagged_rise <= 1e-6);
-      }
+      // The energy never rises beyond the solver tolerance, for every e_n, e_t <= 1.
+      CHECK(worst_rise <= 1e-6);
+      CHECK(worst_unflagged_rise <= 1e-6);
     }
   }
 

@@ -10,11 +10,13 @@
 //  - gap_rule::velocity (LMGC90's RST_CLB): active iff g_m <= 0, and w~ = w. An approaching
 //    point is caught one step late, after penetrating by up to (1 - theta) h |u_n|.
 //  - gap_rule::predictive (default; LMGC90's IQS_CLB where restitution is off): every detected
-//    point is active; at g_m > 0 the condition is on w~_n = u_n+ + g_m / (theta h), so the
-//    end-of-step gap g_m + theta h u_n+ stays >= 0 and the point is caught exactly when it
-//    closes; at g_m <= 0 it is the velocity rule, so an overlap is never pushed back (that
-//    would inject energy). A true impact with restitution (E u- != 0) needs the velocity rule
-//    to bounce, so such a point still waits for g_m <= 0.
+//    point is active; at g_m > 0 the condition is on w~_n = u_n+ + g_m / h. Then the end-of-step
+//    gap g_m + theta h u_n+ is >= (1 - theta) g_m, and the next intermediate gap (that plus
+//    (1 - theta) h u_n+) is >= 0: an approaching point is caught as it closes and never overlaps
+//    (with g_m / (theta h) the end gap would be 0 but the next prediction would overlap). At
+//    g_m <= 0 it is the velocity rule, so an overlap is never pushed back (that would inject
+//    energy). A point with a restitution shift (E u- != 0) needs the velocity rule to bounce, so
+//    such a point still waits for g_m <= 0.
 
 #include <cmath>
 #include <cstdint>

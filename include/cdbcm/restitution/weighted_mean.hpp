@@ -3,8 +3,11 @@
 // weighted means  u_n = (u_n+ + e_n u_n-)/(1 + e_n),  u_t = (u_t+ + e_t u_t-)/(1 + e_t).
 // A positive factor leaves a complementarity condition unchanged, so the law works on
 // w = u+ + E u- with E = diag(e_t, e_n) (as LMGC90's RST_CLB does).
-// The shift applies only to a true impact (u_n- < 0): a contact already separating at the start
-// of the step must not be pulled back by its own restitution.
+// The shift applies whatever the sign of u_n-. For a point that is active while already
+// separating (u_n- > 0, still overlapping at the intermediate configuration), dropping it would let
+// the theta scheme credit the point the work R_n u_n- / 2 > 0 when the others push it back into
+// compression; with the shift that work is R_n u_n- (1 - e_n) / 2, zero for e_n = 1, and a dense
+// elastic pile no longer gains energy (docs/decisions.md).
 
 #include <string_view>
 
@@ -19,10 +22,7 @@ struct weighted_mean {
   double e_n = 0.0;  ///< normal restitution coefficient in [0, 1] (dimensionless)
   double e_t = 0.0;  ///< tangential restitution coefficient in [0, 1] (dimensionless)
 
-  laws::velocity2 shift(const laws::velocity2& u_minus) const {
-    if (u_minus.n >= 0) return {0, 0};
-    return {e_t * u_minus.t, e_n * u_minus.n};
-  }
+  laws::velocity2 shift(const laws::velocity2& u_minus) const { return {e_t * u_minus.t, e_n * u_minus.n}; }
 
   void validate() const {
     require_in_range("restitution.e_n", e_n, 0.0, 1.0);
