@@ -77,8 +77,8 @@ struct breakage_event {
 struct contact_info {
   solver::contact_key key;
   contact_source source = contact_source::body_body;
-  std::uint32_t wall = 0;         ///< index of the drum or plane for wall contacts
-  geometry::vec2 position{0, 0};  ///< x_c at the intermediate configuration (m)
+  std::uint32_t source_index = 0;  ///< the drum or plane of a wall contact, the bond point of a bond contact
+  geometry::vec2 position{0, 0};   ///< x_c at the intermediate configuration (m)
 };
 
 struct step_report {
@@ -222,8 +222,8 @@ class simulation {
   step_report step() {
     const double h = params_.time_step, theta = params_.theta;
     const std::size_t n = bodies_.size();
+    // The ground slot (index n) is never written: walls act through zero inverse masses.
     auto vel = bodies_.velocities();
-    ensure_ground_slot();
 
     // 1-2. Free velocity and intermediate configuration.
     velocity_minus_.assign(vel.begin(), vel.end());
@@ -239,7 +239,7 @@ class simulation {
         vel[b].vy += h * params_.gravity.y();
       }
     }
-    for (auto& p : planes_) plane_mid_point_scratch(p, (1 - theta) * h);
+    advance_planes((1 - theta) * h);
 
     // 3. Detection.
     using clock = std::chrono::steady_clock;
@@ -262,11 +262,11 @@ class simulation {
     report.solve = solver::nlgs_solve<law_type, sweep_type>(rows_, states_, status_, active_, vel, law_,
                                                             sweep_, theta * h, h, params_.solver,
                                                             impulse_floor_, velocity_floor_, work_);
+    const auto t3 = clock::now();
     just_broke_.assign(rows_.size(), 0);
     advance_bonds(report);
     remember_impulses();
     account_energy(report);
-    const auto t3 = clock::now();
     report.detection_seconds = seconds(t0, t1);
     report.prepare_seconds = seconds(t1, t2);
     report.solve_seconds = seconds(t2, t3);
@@ -276,7 +276,7 @@ class simulation {
       const geometry::vec2 x = q_mid_[b] + theta * h * geometry::vec2(vel[b].vx, vel[b].vy);
       bodies_.set_position(b, x, phi_mid_[b] + theta * h * vel[b].omega);
     }
-    for (auto& p : planes_) plane_mid_point_scratch(p, theta * h);
+    advance_planes(theta * h);
     for (auto& d : drums_) d.angle += d.omega * h;
 
     time_ += h;
@@ -286,12 +286,8 @@ class simulation {
   }
 
  private:
-  static void plane_mid_point_scratch(body::plane_wall& p, double dt) { p.point += dt * p.velocity; }
-
-  void ensure_ground_slot() {
-    // The ground slot exists once a body was added; a scene with walls only has nothing to do.
-    auto vel = bodies_.velocities();
-    if (!vel.empty()) vel[bodies_.ground()] = body::body_velocity{};
+  void advance_planes(double dt) {
+    for (auto& p : planes_) p.point += dt * p.velocity;
   }
 
   bool detect() {
@@ -376,7 +372,7 @@ class simulation {
       const double h = params_.time_step, theta = params_.theta;
       for (std::size_t a = 0; a < rows_.size(); ++a) {
         if (infos_[a].source != contact_source::bond) continue;
-        auto& bp = bond_points_[infos_[a].wall];
+        auto& bp = bond_points_[infos_[a].source_index];
         if (!law_type::is_bonded(bp.state)) continue;
         const auto& c = rows_[a];
         const laws::velocity2 u_plus = solver::relative_velocity(c, vel[c.i], vel[c.j]);
@@ -385,7 +381,7 @@ class simulation {
         if (!law_.advance(bp.state, u_minus, u_plus, status_[a], h, theta)) continue;
         ++report.broken_points;
         just_broke_[a] = 1;
-        const std::uint32_t k = infos_[a].wall / 2;
+        const std::uint32_t k = infos_[a].source_index / 2;
         const breakage_mode mode = std::abs(bp.state.delta_n) >= std::abs(bp.state.delta_t)
                                        ? breakage_mode::tension
                                        : breakage_mode::shear;
@@ -405,7 +401,7 @@ class simulation {
   }
 
   void push_point(const contact::contact_point& p, body::body_index i, body::body_index j,
-                  solver::contact_key key, contact_source source, std::uint32_t wall) {
+                  solver::contact_key key, contact_source source, std::uint32_t source_index) {
     solver::contact_row row;
     row.i = i;
     row.j = j;
@@ -413,15 +409,15 @@ class simulation {
     row.ny = p.normal.y();
     row.gap = p.gap;
     rows_.push_back(row);
-    infos_.push_back({key, source, wall, p.position});
+    infos_.push_back({key, source, source_index, p.position});
   }
 
   geometry::vec2 wall_velocity(const contact_info& info) const {
     switch (info.source) {
       case contact_source::drum:
-        return drums_[info.wall].velocity_at(info.position);
+        return drums_[info.source_index].velocity_at(info.position);
       case contact_source::plane:
-        return planes_[info.wall].velocity_at(info.position);
+        return planes_[info.source_index].velocity_at(info.position);
       default:
         return {0, 0};
     }
@@ -441,7 +437,7 @@ class simulation {
       auto& c = rows_[a];
       const auto& info = infos_[a];
       if (info.source == contact_source::bond)
-        states_[a] = bond_points_[info.wall].state;
+        states_[a] = bond_points_[info.source_index].state;
       else if constexpr (laws::HasPointStateFactory<law_type>)
         states_[a] =
             law_.make_point_state(info.source == contact_source::body_body ? laws::pair_kind::between_bodies
