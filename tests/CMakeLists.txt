@@ -24,6 +24,13 @@ foreach(module IN LISTS CDBCM_TEST_MODULES)
   doctest_discover_tests(${target} TEST_PREFIX "${module}/" PROPERTIES LABELS ${module})
 endforeach()
 
+# The mill program's config layer (apps/cdbcm-mill) is tested here; it reads JSON.
+if(TARGET cdbcm_test_mill_app)
+  find_package(nlohmann_json 3 REQUIRED)
+  target_include_directories(cdbcm_test_mill_app PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+  target_link_libraries(cdbcm_test_mill_app PRIVATE nlohmann_json::nlohmann_json)
+endif()
+
 add_subdirectory(consumers)
 
 # FC2D end to end: cdbcm-fc2d solves the Siconos suite and writes its impulses, then the
