@@ -4,6 +4,8 @@
 // new header is a deliberate addition, and tests/static/umbrella_check.cmake fails the suite when a
 // public header is missing from it.
 
+#include "cdbcm/bcm/disjoint_sets.hpp"
+#include "cdbcm/bcm/particle_set.hpp"
 #include "cdbcm/body/body_store.hpp"
 #include "cdbcm/body/walls.hpp"
 #include "cdbcm/config.hpp"
@@ -22,14 +24,17 @@
 #include "cdbcm/geometry/intersection.hpp"
 #include "cdbcm/geometry/regular_polygon.hpp"
 #include "cdbcm/geometry/vec.hpp"
+#include "cdbcm/io/atomic_file.hpp"
 #include "cdbcm/io/fc2d_reader.hpp"
 #include "cdbcm/io/progress_bar.hpp"
+#include "cdbcm/io/vtk_writer.hpp"
 #include "cdbcm/laws/bonded_cell.hpp"
 #include "cdbcm/laws/cohesive_local_solver.hpp"
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/laws/coulomb_local_solver.hpp"
 #include "cdbcm/laws/local_problem.hpp"
 #include "cdbcm/laws/signorini_coulomb.hpp"
+#include "cdbcm/mill/mill_config.hpp"
 #include "cdbcm/random.hpp"
 #include "cdbcm/restitution/concepts.hpp"
 #include "cdbcm/restitution/weighted_mean.hpp"

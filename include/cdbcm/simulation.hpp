@@ -19,7 +19,7 @@
 #include <limits>
 #include <span>
 #include <string>
-#include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "cdbcm/body/body_store.hpp"
@@ -166,16 +166,69 @@ class simulation {
       bond_points_.push_back({to_a * (x - bodies_.position(a)), to_b * (x - bodies_.position(b)), to_b * n,
                               law_.make_bond_point(length)});
     }
-    excluded_pairs_.insert(solver::pair_key(std::min(a, b), std::max(a, b)));
+    exclude_pair(a, b);
     return index;
+  }
+
+  /// Leaves the pair (a, b) out of the generic contact detection until restore_pair(a, b) (for
+  /// example two cells of one fragment that share only a vertex, physics.md section 5.3).
+  /// Exclusions count: a pair excluded twice needs two restores.
+  void exclude_pair(body::body_index a, body::body_index b) {
+    if (a >= bodies_.size() || b >= bodies_.size() || a == b)
+      throw input_error("excluded_pair", "needs two different existing bodies, got " + std::to_string(a) +
+                                             " and " + std::to_string(b));
+    if (excluded_partners_.size() < bodies_.size()) excluded_partners_.resize(bodies_.size());
+    excluded_partners_[a].push_back(b);
+    excluded_partners_[b].push_back(a);
+  }
+  /// Undoes one exclude_pair(a, b); returns false if the pair was not excluded.
+  bool restore_pair(body::body_index a, body::body_index b) {
+    if (a >= excluded_partners_.size() || b >= excluded_partners_.size()) return false;
+    auto& pa = excluded_partners_[a];
+    auto& pb = excluded_partners_[b];
+    const auto ia = std::find(pa.begin(), pa.end(), b);
+    const auto ib = std::find(pb.begin(), pb.end(), a);
+    if (ia == pa.end() || ib == pb.end()) return false;
+    pa.erase(ia);
+    pb.erase(ib);
+    return true;
+  }
+  bool pair_excluded(body::body_index a, body::body_index b) const {
+    if (a >= excluded_partners_.size()) return false;
+    const auto& pa = excluded_partners_[a];
+    return std::find(pa.begin(), pa.end(), b) != pa.end();
+  }
+
+  /// Breaks both points of bond k at once (a pre-cracked particle, or a test), without a
+  /// breakage event; the pair returns to the generic detection. No-op on a dead bond.
+  void break_bond(std::uint32_t k) requires laws::BondingLaw<law_type> {
+    if (k >= bonds_.size()) throw input_error("bond", "no bond " + std::to_string(k));
+    if (!bonds_[k].alive) return;
+    for (int e = 0; e < 2; ++e) {
+      if constexpr (laws::HasPointStateFactory<law_type>)
+        bond_points_[2 * k + e].state = law_.make_point_state(laws::pair_kind::between_bodies);
+      else
+        bond_points_[2 * k + e].state = point_state{};
+    }
+    bonds_[k].alive = false;
+    restore_pair(bonds_[k].a, bonds_[k].b);
   }
 
   /// Number of bonds ever added, and whether bond k still has an intact point.
   std::size_t bond_count() const { return bonds_.size(); }
   bool bond_alive(std::uint32_t k) const { return bonds_[k].alive; }
+  /// The two bodies bond k glues (in add_bond's order) and its interface length (m).
+  std::pair<body::body_index, body::body_index> bond_bodies(std::uint32_t k) const {
+    return {bonds_[k].a, bonds_[k].b};
+  }
+  double bond_length(std::uint32_t k) const { return bonds_[k].length; }
   /// State of point `end` (0 or 1) of bond k.
   const point_state& bond_point_state(std::uint32_t k, int end) const {
     return bond_points_[2 * k + end].state;
+  }
+  /// Whether point `end` (0 or 1) of bond k is still intact.
+  bool bond_point_intact(std::uint32_t k, int end) const requires laws::BondingLaw<law_type> {
+    return law_type::is_bonded(bond_points_[2 * k + end].state);
   }
   /// Every bonded point that broke so far, in order.
   std::span<const breakage_event> breakage_events() const { return events_; }
@@ -301,7 +354,7 @@ class simulation {
     for (const auto& [a, b] : neighbours_.pairs()) {
       if (!bodies_.is_dynamic(a) && !bodies_.is_dynamic(b)) continue;
       // A bonded pair is handled by its bond points only (no double constraint at gap 0).
-      if (!excluded_pairs_.empty() && excluded_pairs_.contains(solver::pair_key(a, b))) continue;
+      if (a < excluded_partners_.size() && !excluded_partners_[a].empty() && pair_excluded(a, b)) continue;
       const solver::contact_key pair{solver::pair_key(a, b), 0};
       const contact::pair_manifold* previous = manifold_cache_.find(pair);
       const contact::pair_manifold m = contact::collide_polygons(view(a), view(b), alert, previous);
@@ -389,8 +442,7 @@ class simulation {
         if (!law_type::is_bonded(bond_points_[2 * k].state) &&
             !law_type::is_bonded(bond_points_[2 * k + 1].state)) {
           bonds_[k].alive = false;
-          excluded_pairs_.erase(
-              solver::pair_key(std::min(bonds_[k].a, bonds_[k].b), std::max(bonds_[k].a, bonds_[k].b)));
+          restore_pair(bonds_[k].a, bonds_[k].b);
         }
       }
     }
@@ -555,7 +607,9 @@ class simulation {
   };
   std::vector<bond_record> bonds_;
   std::vector<bond_point_record> bond_points_;
-  std::unordered_set<std::uint64_t> excluded_pairs_;
+  // Per body, the partners it must not be detected against (a handful at most: its bonded and
+  // vertex-sharing neighbours), scanned linearly instead of hashing every candidate pair.
+  std::vector<std::vector<body::body_index>> excluded_partners_;
   std::vector<breakage_event> events_;
   std::vector<std::uint8_t> just_broke_;
   double impulse_floor_ = 0;

@@ -1,0 +1,161 @@
+#pragma once
+// Diametral compression of one Bonded Cell Method particle between two flat platens (the
+// single-particle crushing test of the BCM papers; physics.md validation case 14): the platens
+// approach each other at a constant speed, the force they carry is recorded against their
+// approach, and the particle's fragments are analysed at the end. Shared by the tests, the
+// crushing example and the benchmarks; not part of the installed library.
+//
+// Units are SI per unit thickness: forces in N/m. No gravity, so the platens alone load the
+// particle. The particle (a regular polygon, a pentagon by default, 32 sides for a disk) rests
+// on a flat side on the lower platen, its apex under the upper one.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <numbers>
+#include <vector>
+
+#include "cdbcm/bcm/particle_set.hpp"
+#include "cdbcm/config.hpp"
+#include "cdbcm/geometry/regular_polygon.hpp"
+#include "cdbcm/laws/bonded_cell.hpp"
+#include "cdbcm/simulation.hpp"
+#include "cdbcm/tessellation/voronoi.hpp"
+
+namespace cdbcm::scenarios {
+
+struct crushing_spec {
+  int sides = 5;             ///< 5: pentagon; 32 stands for a disk
+  double diameter = 2.5e-3;  ///< circumscribed diameter D (m)
+  double d_cell = 5e-4;      ///< mean cell size (m)
+  double alpha = 0.5;        ///< cell-shape heterogeneity
+  double c_n = 1e6;          ///< tensile threshold C_n (Pa)
+  double beta = 1;           ///< C_t / C_n
+  double epsilon = 1e-6;     ///< distance threshold (m)
+  double mu = 0.4;           ///< friction between cells and on the platens
+  double platen_mu = 0;      ///< friction of the platens (frictionless: see docs/validation.md)
+  laws::cohesive_envelope envelope = laws::cohesive_envelope::mohr_coulomb;
+  double density = 2030;       ///< kg/m^3
+  double platen_speed = 0.01;  ///< approach speed of the two platens together (m/s)
+  double time_step = 1e-6;     ///< s
+  double tolerance = 1e-6;     ///< NLGS tolerance (tight: the test is quasi-static)
+  int max_iterations = 10000;
+  double max_approach = 0.1;  ///< stop once the platens approached by this fraction of D
+  /// Approach (fraction of D) simulated after the particle first splits, for the post-peak curve.
+  /// Rigid cells jammed between rigid platens closing at a prescribed speed can carry any force,
+  /// so the run stops early instead of crushing the fragments further.
+  double after_split = 0.004;
+  std::uint64_t seed = 1;  ///< tessellation seed (and the sweep order's)
+};
+
+struct crushing_sample {
+  double time = 0;                  ///< s
+  double approach = 0;              ///< platen approach (m)
+  double force = 0;                 ///< mean of the two platens' normal forces (N/m)
+  double force_lower = 0;           ///< N/m
+  double force_upper = 0;           ///< N/m
+  std::uint32_t broken_points = 0;  ///< bonded points broken so far
+};
+
+struct crushing_result {
+  std::vector<crushing_sample> curve;  ///< one sample per step
+  /// The strength: the largest platen force before the particle first splits in two or more
+  /// fragments (N/m), and the approach at which it was reached (m).
+  double peak_force = 0;
+  double approach_at_peak = 0;
+  double approach_at_split = -1;  ///< approach when the first fragment came loose (m), -1 if never
+  double initial_area = 0, final_area = 0;
+  std::uint32_t cells = 0, bonds = 0;
+  std::vector<bcm::fragment> fragments;  ///< at the end
+  bcm::sample_measures measures;         ///< at the end
+  std::vector<geometry::convex_polygon> final_cells;
+  std::vector<body::body_index> cell_fragment;  ///< fragment representative of each cell
+  std::uint64_t steps = 0;
+  std::uint64_t unconverged_steps = 0;
+};
+
+struct crushing_config : default_config {
+  using contact_law = laws::bonded_cell<>;
+};
+
+/// Runs the test. `on_step`, if given, receives every sample (for progress output).
+inline crushing_result run_crushing(const crushing_spec& spec,
+                                    const std::function<void(const crushing_sample&)>& on_step = {}) {
+  simulation_parameters p;
+  p.time_step = spec.time_step;
+  p.gravity = {0, 0};
+  p.alert_distance = 0.02 * spec.d_cell;
+  p.verlet_skin = 0.05 * spec.d_cell;
+  p.seed = spec.seed;
+  p.solver.tolerance = spec.tolerance;
+  p.solver.max_iterations = spec.max_iterations;
+  laws::bonded_cell<> law;
+  law.c_n = spec.c_n;
+  law.beta = spec.beta;
+  law.epsilon = spec.epsilon;
+  law.mu = spec.mu;
+  law.envelope = spec.envelope;
+  law.friction.mu = spec.mu;
+  law.friction.wall_mu = spec.platen_mu;
+  simulation<crushing_config> sim(p, law);
+
+  // A flat side down: the vertex opposite sits on top for odd n.
+  const double apex = std::numbers::pi / 2;
+  const geometry::convex_polygon outline = geometry::regular_polygon(spec.sides, spec.diameter, apex);
+  double y_low = 1e300, y_high = -1e300;
+  for (const auto& v : outline) {
+    y_low = std::min(y_low, v.y());
+    y_high = std::max(y_high, v.y());
+  }
+  bcm::particle_set set;
+  set.add_particle(sim, outline, spec.density, tessellation::voronoi{spec.d_cell, spec.alpha}, spec.seed);
+  const double v = 0.5 * spec.platen_speed;
+  sim.add_plane({{0, y_low}, {0, 1}, {0, v}});
+  sim.add_plane({{0, y_high}, {0, -1}, {0, -v}});
+
+  crushing_result out;
+  out.cells = set.parents()[0].cell_count;
+  out.bonds = set.parents()[0].bond_count;
+  out.initial_area = set.measure(sim).powder_area;
+  const double h = spec.time_step;
+  std::uint32_t broken = 0;
+  while (true) {
+    const step_report r = sim.step();
+    ++out.steps;
+    if (!r.solve.converged) ++out.unconverged_steps;
+    broken += r.broken_points;
+    crushing_sample s;
+    s.time = sim.time();
+    s.approach = spec.platen_speed * sim.time();
+    if (r.broken_points > 0 && set.update(sim) && out.approach_at_split < 0)
+      out.approach_at_split = s.approach;
+    for (std::size_t k = 0; k < sim.contacts().size(); ++k) {
+      const auto& info = sim.contact_infos()[k];
+      if (info.source != contact_source::plane) continue;
+      (info.source_index == 0 ? s.force_lower : s.force_upper) += sim.contacts()[k].r_n / h;
+    }
+    s.force = 0.5 * (s.force_lower + s.force_upper);
+    s.broken_points = broken;
+    out.curve.push_back(s);
+    if (on_step) on_step(s);
+    if (out.approach_at_split < 0 && s.force > out.peak_force) {
+      out.peak_force = s.force;
+      out.approach_at_peak = s.approach;
+    }
+    if (s.approach >= spec.max_approach * spec.diameter) break;
+    if (out.approach_at_split >= 0 && s.approach >= out.approach_at_split + spec.after_split * spec.diameter)
+      break;
+  }
+  set.update_all(sim);
+  out.fragments = set.fragments(sim);
+  out.measures = set.summarize(sim, out.fragments);
+  out.final_area = out.measures.powder_area;
+  for (body::body_index b = 0; b < sim.bodies().size(); ++b) {
+    out.final_cells.push_back(sim.bodies().world_polygon(b));
+    out.cell_fragment.push_back(set.fragment_of(b));
+  }
+  return out;
+}
+
+}  // namespace cdbcm::scenarios

@@ -1,0 +1,79 @@
+// Diametral crushing of one Bonded Cell Method particle between frictionless platens
+// (physics.md validation case 14; scenarios/cdbcm_scenarios/crushing.hpp). With rigid cells the
+// only force scale is C_n l, so in the quasi-static limit the strength is proportional to C_n and,
+// for geometrically similar particles (D, d_cell and epsilon scaled together), to D.
+#include "cdbcm_scenarios/crushing.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+using namespace cdbcm;
+using scenarios::crushing_spec;
+using scenarios::run_crushing;
+
+namespace {
+double strength(const scenarios::crushing_result& r, const crushing_spec& s) {
+  return r.peak_force / (s.c_n * s.diameter);
+}
+}  // namespace
+
+TEST_CASE("doubling C_n doubles the crushing strength of the same tessellation") {
+  for (const int sides : {5, 32}) {
+    for (const std::uint64_t seed : {1u, 2u, 3u}) {
+      if (sides == 32 && seed > 1) continue;
+      CAPTURE(sides);
+      CAPTURE(seed);
+      crushing_spec s;
+      s.sides = sides;
+      s.seed = seed;
+      crushing_spec twice = s;
+      twice.c_n = 2 * s.c_n;
+      const auto a = run_crushing(s), b = run_crushing(twice);
+      REQUIRE(a.approach_at_split > 0);
+      REQUIRE(b.approach_at_split > 0);
+      // A real strength: well above the weakest single interface, well below frictional jamming.
+      CHECK(strength(a, s) > 1.0);
+      CHECK(strength(a, s) < 20.0);
+      CHECK(b.peak_force / a.peak_force == doctest::Approx(2.0).epsilon(0.02));
+    }
+  }
+}
+
+TEST_CASE("a geometrically similar particle twice as large is twice as strong") {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    CAPTURE(seed);
+    crushing_spec s;
+    s.seed = seed;
+    crushing_spec large = s;
+    large.diameter *= 2;
+    large.d_cell *= 2;
+    large.epsilon *= 2;
+    const auto a = run_crushing(s), b = run_crushing(large);
+    CHECK(b.cells == a.cells);
+    CHECK(b.peak_force / a.peak_force == doctest::Approx(2.0).epsilon(0.10));
+  }
+}
+
+TEST_CASE("crushing conserves the particle's area and is reproducible with its seed") {
+  crushing_spec s;
+  s.seed = 2;
+  const auto a = run_crushing(s), b = run_crushing(s);
+  CHECK(a.measures.fragments >= 2);
+  CHECK(a.final_area == doctest::Approx(a.initial_area).epsilon(1e-14));
+  std::uint32_t cells_in_fragments = 0;
+  for (const auto& f : a.fragments) cells_in_fragments += f.cell_count;
+  CHECK(cells_in_fragments == a.cells);
+  // Bitwise the same run.
+  REQUIRE(a.curve.size() == b.curve.size());
+  bool identical = true;
+  for (std::size_t k = 0; k < a.curve.size(); ++k)
+    identical =
+        identical && a.curve[k].force == b.curve[k].force && a.curve[k].approach == b.curve[k].approach;
+  CHECK(identical);
+  CHECK(a.peak_force == b.peak_force);
+  // Another seed is another tessellation.
+  crushing_spec other = s;
+  other.seed = 3;
+  CHECK(run_crushing(other).peak_force != a.peak_force);
+}
