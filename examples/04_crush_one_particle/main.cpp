@@ -1,0 +1,401 @@
+// 04_crush_one_particle: diametral compression of one Bonded Cell Method particle (a pentagon, or a
+// 32-gon standing for a disk) between two flat platens closing at a constant speed
+// (scenarios/cdbcm_scenarios/crushing.hpp; physics.md validation case 14). The strength is the
+// largest platen force before the particle first splits in two or more fragments. Outputs in
+// OUTPUT_DIR (see README.md for the columns):
+//   force_curve.csv  platen forces against time and approach, broken bonded points
+//   fragments.csv    the fragments at the end
+//   cells.csv        the final cell polygons, one row per vertex, with their fragment
+//   summary.json     the strength and the run's counts
+//   strengths.csv    with --seeds N: one row per seed, and summary.json gets the statistics
+// With --seeds N the detailed files are those of the first seed (--seed).
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <limits>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "cdbcm/error.hpp"
+#include "cdbcm/io/atomic_file.hpp"
+#include "cdbcm/io/progress_bar.hpp"
+#include "cdbcm_scenarios/crushing.hpp"
+
+namespace {
+
+constexpr const char* usage_text =
+    "usage: 04_crush_one_particle [options]\n"
+    "  --sides N          sides of the particle: 5 (pentagon, default) or 32 (a disk); any N >= 3\n"
+    "  --diameter D       circumscribed diameter (m), default 2.5e-3\n"
+    "  --d-cell L         mean cell size (m), default 5e-4\n"
+    "  --alpha A          cell-shape parameter in [0, 1], default 0.5\n"
+    "  --c-n C            tensile threshold between cells (Pa), default 1e6\n"
+    "  --mu MU            friction between cells, default 0.4\n"
+    "  --platen-mu MU     friction of the platens, default 0 (frictionless; see docs/validation.md)\n"
+    "  --speed V          approach speed of the platens together (m/s), default 0.01\n"
+    "  --time-step H      time step (s), default 1e-6\n"
+    "  --seed S           tessellation seed (first seed with --seeds), default 1\n"
+    "  --seeds N          run seeds S .. S+N-1 and write strengths.csv, default 1\n"
+    "  --output-dir DIR   output directory, default crush_out\n"
+    "  --quiet            no progress bar\n"
+    "  --help             this text\n";
+
+[[noreturn]] void bad_option(const std::string& option, const std::string& why) {
+  std::fprintf(stderr, "04_crush_one_particle: %s: %s\n(run with --help for the options)\n", option.c_str(),
+               why.c_str());
+  std::exit(2);
+}
+
+double parse_double(const std::string& option, const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
+    bad_option(option, "expected a finite number, got '" + text + "'");
+  return v;
+}
+
+long long parse_integer(const std::string& option, const std::string& text) {
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
+    bad_option(option, "expected an integer, got '" + text + "'");
+  return v;
+}
+
+double positive(const std::string& option, double v) {
+  if (!(v > 0)) bad_option(option, "must be > 0, got " + cdbcm::detail::format_value(v));
+  return v;
+}
+
+double non_negative(const std::string& option, double v) {
+  if (!(v >= 0)) bad_option(option, "must be >= 0, got " + cdbcm::detail::format_value(v));
+  return v;
+}
+
+struct options {
+  cdbcm::scenarios::crushing_spec spec;
+  long long seeds = 1;
+  std::filesystem::path output_dir = "crush_out";
+  bool quiet = false;
+};
+
+options parse(int argc, char** argv) {
+  options o;
+  auto& s = o.spec;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    if (a == "--help" || a == "-h") {
+      std::fputs(usage_text, stdout);
+      std::exit(0);
+    }
+    if (a == "--quiet") {
+      o.quiet = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0) bad_option(a, "not an option (options start with --)");
+    if (k + 1 >= argc) bad_option(a, "needs a value");
+    const std::string value = argv[++k];
+    if (a == "--sides") {
+      const long long n = parse_integer(a, value);
+      if (n < 3 || n > 1000)
+        bad_option(a, "must be an integer in [3, 1000] (5: pentagon, 32: disk), got " + value);
+      s.sides = static_cast<int>(n);
+    } else if (a == "--diameter") {
+      s.diameter = positive(a, parse_double(a, value));
+    } else if (a == "--d-cell") {
+      s.d_cell = positive(a, parse_double(a, value));
+    } else if (a == "--alpha") {
+      s.alpha = parse_double(a, value);
+      if (!(s.alpha >= 0 && s.alpha <= 1)) bad_option(a, "must lie in [0, 1], got " + value);
+    } else if (a == "--c-n") {
+      s.c_n = positive(a, parse_double(a, value));
+    } else if (a == "--mu") {
+      s.mu = non_negative(a, parse_double(a, value));
+    } else if (a == "--platen-mu") {
+      s.platen_mu = non_negative(a, parse_double(a, value));
+    } else if (a == "--speed") {
+      s.platen_speed = positive(a, parse_double(a, value));
+    } else if (a == "--time-step") {
+      s.time_step = positive(a, parse_double(a, value));
+    } else if (a == "--seed") {
+      const long long seed = parse_integer(a, value);
+      if (seed < 0) bad_option(a, "must be >= 0, got " + value);
+      s.seed = static_cast<std::uint64_t>(seed);
+    } else if (a == "--seeds") {
+      o.seeds = parse_integer(a, value);
+      if (o.seeds < 1 || o.seeds > 100000) bad_option(a, "must be an integer in [1, 100000], got " + value);
+    } else if (a == "--output-dir") {
+      if (value.empty()) bad_option(a, "must not be empty");
+      o.output_dir = value;
+    } else {
+      bad_option(a, "unknown option");
+    }
+  }
+  if (s.d_cell >= s.diameter)
+    bad_option("--d-cell", "must be smaller than --diameter (" + cdbcm::detail::format_value(s.diameter) +
+                               "), got " + cdbcm::detail::format_value(s.d_cell));
+  return o;
+}
+
+struct strength_row {
+  std::uint64_t seed = 0;
+  std::uint32_t cells = 0, bonds = 0, fragments = 0;
+  double peak_force = 0, strength = 0, approach_at_peak = 0, approach_at_split = -1;
+  std::uint64_t steps = 0, unconverged_steps = 0;
+};
+
+struct statistics {
+  double mean = 0, cv = 0, min = 0, max = 0;
+  double weibull_modulus = std::numeric_limits<double>::quiet_NaN();
+  double weibull_scale = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Mean, coefficient of variation (sample standard deviation / mean) and the Weibull fit: with the
+// strengths sorted, P_i = (i - 0.5) / N, a least-squares line ln(-ln(1 - P)) = m ln F - m ln F0.
+// tools/plot_crushing.py uses the same estimator.
+statistics stats_of(std::vector<double> x) {
+  statistics st;
+  const double n = static_cast<double>(x.size());
+  if (x.empty()) return st;
+  std::sort(x.begin(), x.end());
+  double sum = 0;
+  for (const double v : x) sum += v;
+  st.mean = sum / n;
+  double var = 0;
+  for (const double v : x) var += (v - st.mean) * (v - st.mean);
+  st.cv = x.size() > 1 && st.mean != 0 ? std::sqrt(var / (n - 1)) / st.mean : 0;
+  st.min = x.front();
+  st.max = x.back();
+  if (x.size() >= 3 && x.front() > 0) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double p = (static_cast<double>(i) + 0.5) / n;
+      const double lx = std::log(x[i]), ly = std::log(-std::log(1 - p));
+      sx += lx;
+      sy += ly;
+      sxx += lx * lx;
+      sxy += lx * ly;
+    }
+    const double den = n * sxx - sx * sx;
+    if (den > 0) {
+      st.weibull_modulus = (n * sxy - sx * sy) / den;
+      const double intercept = (sy - st.weibull_modulus * sx) / n;
+      st.weibull_scale = std::exp(-intercept / st.weibull_modulus);
+    }
+  }
+  return st;
+}
+
+// A JSON number (null for NaN and infinities, which JSON lacks).
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+void write_details(const std::filesystem::path& dir, const cdbcm::scenarios::crushing_result& r) {
+  using cdbcm::io::write_file_atomically;
+  write_file_atomically(dir / "force_curve.csv", [&](std::ostream& out) {
+    out.precision(10);
+    out << "time_s,approach_m,force_N_per_m,force_lower,force_upper,broken_points\n";
+    for (const auto& s : r.curve)
+      out << s.time << ',' << s.approach << ',' << s.force << ',' << s.force_lower << ',' << s.force_upper
+          << ',' << s.broken_points << '\n';
+  });
+  write_file_atomically(dir / "fragments.csv", [&](std::ostream& out) {
+    out.precision(10);
+    out << "fragment,cells,area_m2,size_m,free_perimeter_m\n";
+    for (const auto& f : r.fragments)
+      out << f.representative << ',' << f.cell_count << ',' << f.area << ',' << f.size << ','
+          << f.free_perimeter << '\n';
+  });
+  write_file_atomically(dir / "cells.csv", [&](std::ostream& out) {
+    out.precision(10);
+    out << "cell,fragment,vertex,x_m,y_m\n";
+    for (std::size_t c = 0; c < r.final_cells.size(); ++c) {
+      std::size_t k = 0;
+      for (const auto& v : r.final_cells[c])
+        out << c << ',' << r.cell_fragment[c] << ',' << k++ << ',' << v.x() << ',' << v.y() << '\n';
+    }
+  });
+}
+
+std::string spec_json(const cdbcm::scenarios::crushing_spec& s) {
+  std::string j = "  \"spec\": {\n";
+  j += "    \"sides\": " + std::to_string(s.sides) + ",\n";
+  j += "    \"diameter_m\": " + num(s.diameter) + ",\n";
+  j += "    \"d_cell_m\": " + num(s.d_cell) + ",\n";
+  j += "    \"alpha\": " + num(s.alpha) + ",\n";
+  j += "    \"c_n_Pa\": " + num(s.c_n) + ",\n";
+  j += "    \"beta\": " + num(s.beta) + ",\n";
+  j += "    \"epsilon_m\": " + num(s.epsilon) + ",\n";
+  j += "    \"mu\": " + num(s.mu) + ",\n";
+  j += "    \"platen_mu\": " + num(s.platen_mu) + ",\n";
+  j += "    \"platen_speed_m_per_s\": " + num(s.platen_speed) + ",\n";
+  j += "    \"time_step_s\": " + num(s.time_step) + ",\n";
+  j += "    \"tolerance\": " + num(s.tolerance) + ",\n";
+  j += "    \"max_iterations\": " + std::to_string(s.max_iterations) + ",\n";
+  j += "    \"after_split_fraction_of_D\": " + num(s.after_split) + ",\n";
+  j += "    \"seed\": " + std::to_string(s.seed) + "\n  }";
+  return j;
+}
+
+std::string run_json(const cdbcm::scenarios::crushing_spec& s, const cdbcm::scenarios::crushing_result& r) {
+  std::string j = "  \"first_seed\": {\n";
+  j += "    \"seed\": " + std::to_string(s.seed) + ",\n";
+  j += "    \"peak_force_N_per_m\": " + num(r.peak_force) + ",\n";
+  j += "    \"F_over_CnD\": " + num(r.peak_force / (s.c_n * s.diameter)) + ",\n";
+  j += "    \"sigma_c_Pa\": " + num(r.peak_force / s.diameter) + ",\n";
+  j += "    \"approach_at_peak_m\": " + num(r.approach_at_peak) + ",\n";
+  j += "    \"approach_at_peak_over_D\": " + num(r.approach_at_peak / s.diameter) + ",\n";
+  j += "    \"approach_at_split_m\": " + (r.approach_at_split >= 0 ? num(r.approach_at_split) : "null") +
+       ",\n";
+  j += "    \"split\": " + std::string(r.approach_at_split >= 0 ? "true" : "false") + ",\n";
+  j += "    \"cells\": " + std::to_string(r.cells) + ",\n";
+  j += "    \"bonds\": " + std::to_string(r.bonds) + ",\n";
+  j += "    \"fragments\": " + std::to_string(r.fragments.size()) + ",\n";
+  j += "    \"mean_damage\": " + num(r.measures.mean_damage) + ",\n";
+  j += "    \"area_relative_change\": " + num((r.final_area - r.initial_area) / r.initial_area) + ",\n";
+  j += "    \"steps\": " + std::to_string(r.steps) + ",\n";
+  j += "    \"unconverged_steps\": " + std::to_string(r.unconverged_steps) + "\n  }";
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const options o = parse(argc, argv);
+  try {
+    std::filesystem::create_directories(o.output_dir);
+  } catch (const std::exception& e) {
+    bad_option("--output-dir", std::string("cannot create the directory: ") + e.what());
+  }
+  std::filesystem::remove(o.output_dir / "strengths.csv");  // never left over from an earlier run
+
+  try {
+    cdbcm::io::progress_bar bar;
+    std::vector<strength_row> rows;
+    cdbcm::scenarios::crushing_result first;
+    std::uint64_t total_steps = 0, total_unconverged = 0;
+    for (long long k = 0; k < o.seeds; ++k) {
+      cdbcm::scenarios::crushing_spec s = o.spec;
+      s.seed = o.spec.seed + static_cast<std::uint64_t>(k);
+      const double end_approach = s.max_approach * s.diameter;
+      std::uint64_t step = 0;
+      const auto on_step = [&](const cdbcm::scenarios::crushing_sample& sample) {
+        if (o.quiet || (++step % 200) != 0) return;
+        // The run ends at max_approach at the latest (usually much earlier, after the split).
+        const double within = std::min(1.0, sample.approach / end_approach);
+        char status[160];
+        std::snprintf(status, sizeof status, "seed %llu (%lld/%lld)  approach/D %.4f  F %.4g N/m",
+                      static_cast<unsigned long long>(s.seed), k + 1, o.seeds, sample.approach / s.diameter,
+                      sample.force);
+        bar.update((static_cast<double>(k) + within) / static_cast<double>(o.seeds), status);
+      };
+      cdbcm::scenarios::crushing_result r = cdbcm::scenarios::run_crushing(s, on_step);
+      strength_row row;
+      row.seed = s.seed;
+      row.cells = r.cells;
+      row.bonds = r.bonds;
+      row.fragments = static_cast<std::uint32_t>(r.fragments.size());
+      row.peak_force = r.peak_force;
+      row.strength = r.peak_force / (s.c_n * s.diameter);
+      row.approach_at_peak = r.approach_at_peak;
+      row.approach_at_split = r.approach_at_split;
+      row.steps = r.steps;
+      row.unconverged_steps = r.unconverged_steps;
+      total_steps += r.steps;
+      total_unconverged += r.unconverged_steps;
+      rows.push_back(row);
+      if (k == 0) {
+        write_details(o.output_dir, r);
+        first = std::move(r);
+      }
+    }
+    if (!o.quiet) bar.finish("done");
+
+    std::vector<double> strengths, peaks;
+    for (const auto& row : rows) {
+      strengths.push_back(row.strength);
+      peaks.push_back(row.peak_force);
+    }
+    const statistics st = stats_of(strengths), sp = stats_of(peaks);
+    const auto unsplit = std::count_if(rows.begin(), rows.end(),
+                                       [](const strength_row& r) { return r.approach_at_split < 0; });
+    if (o.seeds > 1) {
+      cdbcm::io::write_file_atomically(o.output_dir / "strengths.csv", [&](std::ostream& out) {
+        out.precision(10);
+        out << "seed,cells,peak_force,F_over_CnD,bonds,fragments,approach_at_peak_m,approach_at_split_m,"
+               "steps,"
+               "unconverged_steps\n";
+        for (const auto& row : rows)
+          out << row.seed << ',' << row.cells << ',' << row.peak_force << ',' << row.strength << ','
+              << row.bonds << ',' << row.fragments << ',' << row.approach_at_peak << ','
+              << row.approach_at_split << ',' << row.steps << ',' << row.unconverged_steps << '\n';
+      });
+    }
+
+    std::string j = "{\n  \"program\": \"04_crush_one_particle\",\n";
+    j += spec_json(o.spec) + ",\n";
+    j += run_json(o.spec, first);
+    if (o.seeds > 1) {
+      double cells = 0;
+      for (const auto& row : rows) cells += row.cells;
+      j += ",\n  \"seeds\": {\n";
+      j += "    \"count\": " + std::to_string(o.seeds) + ",\n";
+      j += "    \"never_split\": " + std::to_string(unsplit) + ",\n";
+      j += "    \"mean_cells\": " + num(cells / static_cast<double>(rows.size())) + ",\n";
+      j += "    \"mean_peak_force_N_per_m\": " + num(sp.mean) + ",\n";
+      j += "    \"mean_F_over_CnD\": " + num(st.mean) + ",\n";
+      j += "    \"cv_F_over_CnD\": " + num(st.cv) + ",\n";
+      j += "    \"min_F_over_CnD\": " + num(st.min) + ",\n";
+      j += "    \"max_F_over_CnD\": " + num(st.max) + ",\n";
+      j += "    \"weibull_modulus\": " + num(st.weibull_modulus) + ",\n";
+      j += "    \"weibull_scale_F_over_CnD\": " + num(st.weibull_scale) + ",\n";
+      j += "    \"steps\": " + std::to_string(total_steps) + ",\n";
+      j += "    \"unconverged_steps\": " + std::to_string(total_unconverged) + "\n  }";
+    }
+    j += "\n}\n";
+    cdbcm::io::write_file_atomically(o.output_dir / "summary.json", j);
+
+    const auto& s = o.spec;
+    std::printf(
+        "%d-gon D = %g m, d_cell = %g m, alpha = %g, C_n = %g Pa, mu = %g, platen mu = %g, %g m/s, h = %g "
+        "s\n",
+        s.sides, s.diameter, s.d_cell, s.alpha, s.c_n, s.mu, s.platen_mu, s.platen_speed, s.time_step);
+    std::printf("seed %llu: %u cells, %u bonds, peak %.6g N/m, F/(C_n D) = %.4f, approach/D at peak %.5f, ",
+                static_cast<unsigned long long>(s.seed), first.cells, first.bonds, first.peak_force,
+                first.peak_force / (s.c_n * s.diameter), first.approach_at_peak / s.diameter);
+    if (first.approach_at_split >= 0)
+      std::printf("at split %.5f, %zu fragments\n", first.approach_at_split / s.diameter,
+                  first.fragments.size());
+    else
+      std::printf("never split, %zu fragments\n", first.fragments.size());
+    if (o.seeds > 1) {
+      std::printf(
+          "%lld seeds: F/(C_n D) mean %.4f, CV %.3f, min %.4f, max %.4f, Weibull modulus %.2f; "
+          "mean peak %.6g N/m; %lld never split\n",
+          o.seeds, st.mean, st.cv, st.min, st.max, st.weibull_modulus, sp.mean,
+          static_cast<long long>(unsplit));
+    }
+    std::printf("steps %llu, unconverged %llu, %.1f s of wall time; outputs in %s\n",
+                static_cast<unsigned long long>(total_steps),
+                static_cast<unsigned long long>(total_unconverged), bar.elapsed_seconds(),
+                o.output_dir.c_str());
+  } catch (const cdbcm::input_error& e) {
+    std::fprintf(stderr, "04_crush_one_particle: invalid input: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "04_crush_one_particle: %s\n", e.what());
+    return 1;
+  }
+}

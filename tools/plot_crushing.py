@@ -1,0 +1,150 @@
+#!/usr/bin/env python3
+"""Figures of a 04_crush_one_particle run.
+
+Usage: plot_crushing.py RUN_DIR [--dpi N]
+
+Writes in RUN_DIR:
+  force_curve.png  F/(C_n D) against approach/D (first seed), the peak and the first split marked
+  fragments.png    the final cells coloured by fragment
+  strengths.png    if strengths.csv exists: histogram of F/(C_n D) and the Weibull plot
+                   ln(-ln(1 - P)) against ln F, with the fitted modulus m (also printed)
+C_n and D are read from RUN_DIR/summary.json.
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import PolyCollection  # noqa: E402
+
+
+def read_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+def weibull_fit(values):
+    """Least-squares line of ln(-ln(1-P_i)) on ln F_i, P_i = (i - 0.5)/N (as the program)."""
+    x = sorted(values)
+    n = len(x)
+    lx = [math.log(v) for v in x]
+    ly = [math.log(-math.log(1 - (i + 0.5) / n)) for i in range(n)]
+    sx, sy = sum(lx), sum(ly)
+    sxx = sum(v * v for v in lx)
+    sxy = sum(a * b for a, b in zip(lx, ly))
+    m = (n * sxy - sx * sy) / (n * sxx - sx * sx)
+    b = (sy - m * sx) / n
+    return m, math.exp(-b / m), lx, ly
+
+
+def main(run_dir, dpi):
+    with open(os.path.join(run_dir, "summary.json")) as f:
+        summary = json.load(f)
+    spec = summary["spec"]
+    c_n, diameter = spec["c_n_Pa"], spec["diameter_m"]
+    scale = c_n * diameter
+    label = (
+        f"{spec['sides']}-gon D = {diameter * 1e3:g} mm, d_cell = {spec['d_cell_m'] * 1e3:g} mm, "
+        f"alpha = {spec['alpha']:g}, mu = {spec['mu']:g}, platen mu = {spec['platen_mu']:g}"
+    )
+    written = []
+
+    # (a) force curve of the first seed
+    curve = read_rows(os.path.join(run_dir, "force_curve.csv"))
+    approach = [float(r["approach_m"]) / diameter for r in curve]
+    force = [float(r["force_N_per_m"]) / scale for r in curve]
+    first = summary["first_seed"]
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    ax.plot(approach, force, lw=1, label="mean of the two platens")
+    ax.plot(first["approach_at_peak_over_D"], first["F_over_CnD"], "o", color="C3",
+            label=f"strength F/(C_n D) = {first['F_over_CnD']:.3g}")
+    if first["approach_at_split_m"] is not None:
+        ax.axvline(first["approach_at_split_m"] / diameter, color="k", ls="--", lw=0.8, label="first split")
+    ax.set_xlabel("platen approach / D")
+    ax.set_ylabel("F / (C_n D)")
+    ax.set_title(f"seed {first['seed']}: {label}", fontsize=8)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    path = os.path.join(run_dir, "force_curve.png")
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+    written.append(path)
+
+    # (b) final cells coloured by fragment
+    polys = {}
+    fragment_of = {}
+    for r in read_rows(os.path.join(run_dir, "cells.csv")):
+        c = int(r["cell"])
+        polys.setdefault(c, []).append((float(r["x_m"]) * 1e3, float(r["y_m"]) * 1e3))
+        fragment_of[c] = int(r["fragment"])
+    fragments = sorted(set(fragment_of.values()))
+    index = {f: k for k, f in enumerate(fragments)}
+    cmap = plt.get_cmap("tab10" if len(fragments) <= 10 else "tab20")
+    cells = sorted(polys)
+    fig, ax = plt.subplots(figsize=(5, 5))
+    coll = PolyCollection([polys[c] for c in cells],
+                          facecolors=[cmap(index[fragment_of[c]] % cmap.N) for c in cells],
+                          edgecolors="k", linewidths=0.5)
+    ax.add_collection(coll)
+    ax.autoscale_view()
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_title(f"seed {first['seed']}: {len(cells)} cells, {len(fragments)} fragments at the end", fontsize=9)
+    path = os.path.join(run_dir, "fragments.png")
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+    written.append(path)
+
+    # (c) strengths over seeds
+    strengths_path = os.path.join(run_dir, "strengths.csv")
+    if os.path.exists(strengths_path):
+        rows = read_rows(strengths_path)
+        s = [float(r["F_over_CnD"]) for r in rows]
+        n = len(s)
+        mean = sum(s) / n
+        sd = math.sqrt(sum((v - mean) ** 2 for v in s) / (n - 1)) if n > 1 else 0.0
+        fig, (h, w) = plt.subplots(1, 2, figsize=(9, 3.6))
+        h.hist(s, bins=max(5, min(15, n // 3)), color="C0", edgecolor="k")
+        h.set_xlabel("F / (C_n D)")
+        h.set_ylabel("seeds")
+        h.set_title(f"{n} seeds: mean {mean:.3g}, CV {sd / mean if mean else 0:.2f}", fontsize=9)
+        if n >= 3 and min(s) > 0:
+            m, f0, lx, ly = weibull_fit(s)
+            w.plot(lx, ly, "o", ms=4, label="seeds")
+            xs = [min(lx), max(lx)]
+            w.plot(xs, [m * (x - math.log(f0)) for x in xs], "-", color="C3",
+                   label=f"fit: m = {m:.2f}, F0/(C_n D) = {f0:.3g}")
+            w.legend(fontsize=8)
+            print(f"{run_dir}: {n} seeds, F/(C_n D) mean {mean:.4g}, CV {sd / mean:.3f}, "
+                  f"Weibull modulus m = {m:.2f}, scale {f0:.4g}")
+        w.set_xlabel("ln(F / (C_n D))")
+        w.set_ylabel("ln(-ln(1 - P))")
+        w.set_title("Weibull plot, P_i = (i - 0.5)/N", fontsize=9)
+        w.grid(alpha=0.3)
+        fig.suptitle(label, fontsize=8)
+        path = os.path.join(run_dir, "strengths.png")
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+        plt.close(fig)
+        written.append(path)
+    print("wrote " + ", ".join(written))
+
+
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    dpi = 100
+    if "--dpi" in args:
+        k = args.index("--dpi")
+        try:
+            dpi = int(args[k + 1])
+        except (IndexError, ValueError):
+            sys.exit("plot_crushing: --dpi needs an integer value")
+        del args[k:k + 2]
+    if len(args) != 1:
+        sys.exit(__doc__)
+    main(args[0], dpi)
