@@ -1,0 +1,279 @@
+// Whole steps of the Bonded Cell Method packing of issue "BCM benchmarks": the paper's drum
+// (radius 0.075 m) with 750 breakable pentagons (2-3 mm, uniform by area fraction) cut into
+// Voronoi cells (d_cell = 0.5 mm, alpha = 0.5, about 1.1e4 cells) and 25 rigid 16-gon balls of
+// 15 mm. Law: laws::bonded_cell<> with C_n = 1 MPa, beta = 1, epsilon = 1e-6 m, mu = 0.4 (intact
+// envelope and broken/frictional points, walls included), no restitution.
+//
+// Numerics of the BCM steps (physics.md section 6, recommended numerics): h = 1e-5 s,
+// theta = 0.5, alert distance 5e-5 m, Verlet skin 1.25e-4 m, NLGS tolerance 1e-4 on the
+// velocity-change norm, at most 1000 sweeps per step, shuffled sweeps.
+//
+// Scene (built once per process, static, shared by the cases):
+//   1. scenarios::fill_drum with the drum benchmark's spec (750 pentagons, 25 balls) in a rigid
+//      simulation<default_config> with scenarios::drum_flow_parameters() (h = 5e-4 s, cap 200
+//      sweeps), drum at rest, settled for 0.3 s;
+//   2. at rest: a simulation<bcm_config> gets the drum (omega 0), every ball as a rigid body
+//      (world polygon, density, velocity, omega) and every pentagon through
+//      particle_set::add_particle (world polygon, density, velocity, omega: the cells inherit its
+//      rigid motion); 3 warm-up BCM steps;
+//   3. under shear: the settled rigid scene is driven at 50 rpm (omega 5.236 rad/s) for 0.2 s
+//      (cap 100 sweeps) so that the bed flows, then copied the same way with the drum at 50 rpm;
+//      10 warm-up BCM steps.
+// The warm-up BCM steps run with a 100-sweep cap to keep the smoke run of the CI cheap (the
+// whole scene costs about 15 s there); the measured steps use the 1000-sweep cap.
+//
+// Counters are means per measured step. ns_per_contact_iteration = solve time /
+// (active points * sweeps). BM_bcm_packing_tessellation regenerates the 750 parents' cells
+// (voronoi::tessellate only) and reports cells per second; the build_* counters time the whole
+// construction of the at-rest packing (tessellation, bodies, bonds, exclusions).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+#include "cdbcm/bcm/particle_set.hpp"
+#include "cdbcm/laws/bonded_cell.hpp"
+#include "cdbcm/simulation.hpp"
+#include "cdbcm/tessellation/voronoi.hpp"
+#include "cdbcm_scenarios/drum_fill.hpp"
+
+namespace {
+
+struct bcm_config : cdbcm::default_config {
+  using contact_law = cdbcm::laws::bonded_cell<>;
+};
+using bcm_simulation = cdbcm::simulation<bcm_config>;
+
+constexpr double drum_omega_50rpm = 50 * 2 * std::numbers::pi / 60;  // 5.236 rad/s
+constexpr int balls = 25;
+constexpr int rigid_settle_steps = 600;                       // 0.3 s at h = 5e-4 s
+constexpr int rigid_shear_steps = 400;                        // 0.2 s at 50 rpm, at most 100 sweeps per step
+constexpr int warm_up_at_rest = 3, warm_up_under_shear = 10;  // BCM steps, at most 100 sweeps each
+const cdbcm::tessellation::voronoi cell_generator{.d_cell = 5e-4, .alpha = 0.5};
+
+cdbcm::scenarios::drum_fill_spec packing_spec() {
+  cdbcm::scenarios::drum_fill_spec spec;  // the drum benchmark's spec
+  spec.particles = 750;
+  spec.balls = balls;
+  return spec;
+}
+
+// Wall-clock cost of the scene preparation (s), reported as counters.
+struct scene_timings {
+  double rigid_settle = 0, rigid_shear = 0;
+  double settled_kinetic_energy = 0;  // J/m, of the rigid scene after settling
+};
+scene_timings& timings() {
+  static scene_timings t;
+  return t;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The rigid drum after filling and 0.3 s of settling with the drum at rest.
+const cdbcm::simulation<>& settled_rigid() {
+  static const std::unique_ptr<cdbcm::simulation<>> sim = [] {
+    auto s = std::make_unique<cdbcm::simulation<>>(cdbcm::scenarios::drum_flow_parameters(),
+                                                   cdbcm::laws::signorini_coulomb{0.4});
+    cdbcm::scenarios::fill_drum(*s, packing_spec());
+    s->drums()[0].omega = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < rigid_settle_steps; ++k) s->step();
+    timings().rigid_settle = seconds_since(t0);
+    timings().settled_kinetic_energy = s->kinetic_energy();
+    return s;
+  }();
+  return *sim;
+}
+
+// The settled rigid drum after 0.2 s at 50 rpm: a flowing bed.
+const cdbcm::simulation<>& sheared_rigid() {
+  static const std::unique_ptr<cdbcm::simulation<>> sim = [] {
+    auto s = std::make_unique<cdbcm::simulation<>>(settled_rigid());
+    s->drums()[0].omega = drum_omega_50rpm;
+    auto solver = s->parameters().solver;
+    solver.max_iterations = 100;
+    s->set_solver_parameters(solver);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < rigid_shear_steps; ++k) s->step();
+    timings().rigid_shear = seconds_since(t0);
+    return s;
+  }();
+  return *sim;
+}
+
+cdbcm::simulation_parameters bcm_parameters() {
+  cdbcm::simulation_parameters p;
+  p.time_step = 1e-5;
+  p.alert_distance = 5e-5;
+  p.verlet_skin = 1.25e-4;
+  p.solver.tolerance = 1e-4;
+  p.solver.max_iterations = 1000;
+  return p;
+}
+
+struct packing {
+  bcm_simulation sim;
+  cdbcm::bcm::particle_set particles;
+  std::vector<cdbcm::geometry::convex_polygon> outlines;  // the parents' world polygons
+  double build_seconds = 0;                               // copy of the rigid scene into sim
+  double warm_up_seconds = 0;                             // the warm-up BCM steps
+  explicit packing(const cdbcm::simulation_parameters& p)
+      : sim(p, cdbcm::laws::bonded_cell<>{.c_n = 1e6,
+                                          .beta = 1.0,
+                                          .epsilon = 1e-6,
+                                          .mu = 0.4,
+                                          .friction = cdbcm::laws::signorini_coulomb{0.4}}) {}
+};
+
+// Copies the rigid scene into a BCM simulation: drum, balls as rigid bodies, pentagons cut into
+// bonded cells that inherit their rigid motion; then `warm_up` steps at a 100-sweep cap.
+std::unique_ptr<packing> make_packing(const cdbcm::simulation<>& rigid, double drum_omega, int warm_up) {
+  auto pk = std::make_unique<packing>(bcm_parameters());
+  const auto t0 = std::chrono::steady_clock::now();
+  pk->sim.add_drum(cdbcm::body::drum_wall{{0, 0}, packing_spec().drum_radius, drum_omega, 0});
+  const auto& b = rigid.bodies();
+  for (cdbcm::body::body_index k = 0; k < b.size(); ++k) {
+    if (k < balls) {
+      pk->sim.add_body(b.world_polygon(k), b.density(k), b.velocity(k), b.omega(k));
+    } else {
+      pk->outlines.push_back(b.world_polygon(k));
+      pk->particles.add_particle(pk->sim, pk->outlines.back(), b.density(k), cell_generator, 1000 + k,
+                                 b.velocity(k), b.omega(k));
+    }
+  }
+  pk->build_seconds = seconds_since(t0);
+  auto warm = pk->sim.parameters().solver;
+  warm.max_iterations = 100;
+  pk->sim.set_solver_parameters(warm);
+  const auto t1 = std::chrono::steady_clock::now();
+  for (int k = 0; k < warm_up; ++k) pk->sim.step();
+  pk->warm_up_seconds = seconds_since(t1);
+  pk->particles.update(pk->sim);
+  pk->sim.set_solver_parameters(bcm_parameters().solver);
+  return pk;
+}
+
+packing& at_rest() {
+  static const std::unique_ptr<packing> pk = make_packing(settled_rigid(), 0.0, warm_up_at_rest);
+  return *pk;
+}
+
+packing& under_shear() {
+  static const std::unique_ptr<packing> pk =
+      make_packing(sheared_rigid(), drum_omega_50rpm, warm_up_under_shear);
+  return *pk;
+}
+
+void set_scene_counters(benchmark::State& state, packing& pk) {
+  state.counters["cells"] = static_cast<double>(pk.sim.bodies().size() - balls);
+  state.counters["bonds"] = static_cast<double>(pk.sim.bond_count());
+  state.counters["parents"] = static_cast<double>(pk.particles.parent_count());
+  state.counters["setup_build_s"] = pk.build_seconds;
+  state.counters["setup_warm_up_s"] = pk.warm_up_seconds;
+  state.counters["setup_rigid_settle_s"] = timings().rigid_settle;
+  state.counters["setup_rigid_shear_s"] = timings().rigid_shear;
+  state.counters["settled_rigid_kinetic_J_per_m"] = timings().settled_kinetic_energy;
+}
+
+void run_steps(benchmark::State& state, packing& pk) {
+  auto& sim = pk.sim;
+  double contacts = 0, bonded = 0, frictional = 0, active = 0, iterations = 0, converged = 0, visits = 0;
+  double solve = 0, detect = 0, prepare = 0, wall = 0, steps = 0, broken = 0, e_mean = 0, e_max = 0;
+  int max_iterations = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = sim.step();
+    wall += seconds_since(t0);
+    std::uint32_t nb = 0;
+    for (const auto& info : sim.contact_infos()) nb += info.source == cdbcm::contact_source::bond;
+    contacts += r.contacts;
+    bonded += nb;
+    frictional += r.contacts - nb;
+    active += r.solve.active_points;
+    iterations += r.solve.iterations;
+    max_iterations = std::max(max_iterations, r.solve.iterations);
+    converged += r.solve.converged ? 1 : 0;
+    visits += double(r.solve.active_points) * r.solve.iterations;
+    solve += r.solve_seconds;
+    detect += r.detection_seconds;
+    prepare += r.prepare_seconds;
+    broken += r.broken_points;
+    e_mean += r.solve.mean_change;
+    e_max += r.solve.max_change;
+    steps += 1;
+  }
+  if (broken > 0) pk.particles.update(sim);
+  state.counters["ms_per_step"] = 1e3 * wall / steps;
+  state.counters["contacts"] = contacts / steps;
+  state.counters["bonded_points"] = bonded / steps;
+  state.counters["frictional_points"] = frictional / steps;
+  state.counters["active_points"] = active / steps;
+  state.counters["iterations"] = iterations / steps;
+  state.counters["max_iterations_seen"] = max_iterations;
+  state.counters["converged_fraction"] = converged / steps;
+  state.counters["final_e_mean"] = e_mean / steps;  // residuals of the last checked sweep
+  state.counters["final_e_max"] = e_max / steps;
+  state.counters["detection_ms"] = 1e3 * detect / steps;
+  state.counters["prepare_ms"] = 1e3 * prepare / steps;
+  state.counters["solve_ms"] = 1e3 * solve / steps;
+  state.counters["ns_per_contact_iteration"] = 1e9 * solve / std::max(1.0, visits);
+  state.counters["broken_points"] = broken;
+  state.counters["steps"] = steps;
+  set_scene_counters(state, pk);
+  state.SetLabel("h = 1e-5 s, tol 1e-4, cap 1000");
+}
+
+void BM_bcm_packing_at_rest(benchmark::State& state) {
+  run_steps(state, at_rest());
+}
+BENCHMARK(BM_bcm_packing_at_rest)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_bcm_packing_under_shear(benchmark::State& state) {
+  run_steps(state, under_shear());
+}
+BENCHMARK(BM_bcm_packing_under_shear)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Fragments (union-find roots, areas, free perimeters, smallest enclosing circles) and the
+// sample measures of the at-rest packing, per call.
+void BM_bcm_fragment_analysis(benchmark::State& state) {
+  auto& pk = at_rest();
+  std::size_t fragments = 0;
+  for (auto _ : state) {
+    const auto f = pk.particles.fragments(pk.sim);
+    const auto m = pk.particles.summarize(pk.sim, f);
+    fragments = f.size();
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["fragments"] = static_cast<double>(fragments);
+  set_scene_counters(state, pk);
+}
+BENCHMARK(BM_bcm_fragment_analysis)->Unit(benchmark::kMillisecond);
+
+// Cells generated per second by voronoi::tessellate on the 750 parents of the packing (one
+// iteration = all 750), and the time of the whole construction of the at-rest packing.
+void BM_bcm_packing_tessellation(benchmark::State& state) {
+  auto& pk = at_rest();
+  std::int64_t cells = 0;
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < pk.outlines.size(); ++k) {
+      const auto c = cell_generator.tessellate(pk.outlines[k], 1000 + balls + k);
+      cells += static_cast<std::int64_t>(c.size());
+      benchmark::DoNotOptimize(c.data());
+    }
+  }
+  state.SetItemsProcessed(cells);
+  const double built_cells = static_cast<double>(pk.sim.bodies().size() - balls);
+  state.counters["build_ms"] = 1e3 * pk.build_seconds;
+  state.counters["build_cells_per_second"] = built_cells / pk.build_seconds;
+  set_scene_counters(state, pk);
+}
+BENCHMARK(BM_bcm_packing_tessellation)->Unit(benchmark::kMillisecond);
+
+}  // namespace
