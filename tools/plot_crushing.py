@@ -52,6 +52,8 @@ def main(run_dir, dpi):
         f"{spec['sides']}-gon D = {diameter * 1e3:g} mm, d_cell = {spec['d_cell_m'] * 1e3:g} mm, "
         f"alpha = {spec['alpha']:g}, mu = {spec['mu']:g}, platen mu = {spec['platen_mu']:g}"
     )
+    if spec.get("envelope", "mohr_coulomb") != "mohr_coulomb":
+        label += f", {spec['envelope']} envelope"
     written = []
 
     # (a) force curve of the first seed

@@ -38,6 +38,8 @@ constexpr const char* usage_text =
     "  --c-n C            tensile threshold between cells (Pa), default 1e6\n"
     "  --mu MU            friction between cells, default 0.4\n"
     "  --platen-mu MU     friction of the platens, default 0 (frictionless; see docs/validation.md)\n"
+    "  --envelope E       shear envelope of bonded points: mohr_coulomb (default, C_t l + mu P),\n"
+    "                     shifted_cone (beta (P + C_n l)) or box (C_t l)\n"
     "  --speed V          approach speed of the platens together (m/s), default 0.01\n"
     "  --time-step H      time step (s), default 1e-6\n"
     "  --seed S           tessellation seed (first seed with --seeds), default 1\n"
@@ -121,6 +123,15 @@ options parse(int argc, char** argv) {
       s.mu = non_negative(a, parse_double(a, value));
     } else if (a == "--platen-mu") {
       s.platen_mu = non_negative(a, parse_double(a, value));
+    } else if (a == "--envelope") {
+      if (value == "mohr_coulomb")
+        s.envelope = cdbcm::laws::cohesive_envelope::mohr_coulomb;
+      else if (value == "shifted_cone")
+        s.envelope = cdbcm::laws::cohesive_envelope::shifted_cone;
+      else if (value == "box")
+        s.envelope = cdbcm::laws::cohesive_envelope::box;
+      else
+        bad_option(a, "must be mohr_coulomb, shifted_cone or box, got '" + value + "'");
     } else if (a == "--speed") {
       s.platen_speed = positive(a, parse_double(a, value));
     } else if (a == "--time-step") {
@@ -153,7 +164,7 @@ struct strength_row {
 };
 
 struct statistics {
-  double mean = 0, cv = 0, min = 0, max = 0;
+  double mean = 0, cv = 0, median = 0, min = 0, max = 0;
   double weibull_modulus = std::numeric_limits<double>::quiet_NaN();
   double weibull_scale = std::numeric_limits<double>::quiet_NaN();
 };
@@ -172,6 +183,8 @@ statistics stats_of(std::vector<double> x) {
   double var = 0;
   for (const double v : x) var += (v - st.mean) * (v - st.mean);
   st.cv = x.size() > 1 && st.mean != 0 ? std::sqrt(var / (n - 1)) / st.mean : 0;
+  const std::size_t half = x.size() / 2;
+  st.median = x.size() % 2 ? x[half] : 0.5 * (x[half - 1] + x[half]);
   st.min = x.front();
   st.max = x.back();
   if (x.size() >= 3 && x.front() > 0) {
@@ -229,6 +242,17 @@ void write_details(const std::filesystem::path& dir, const cdbcm::scenarios::cru
   });
 }
 
+const char* envelope_name(cdbcm::laws::cohesive_envelope e) {
+  switch (e) {
+    case cdbcm::laws::cohesive_envelope::shifted_cone:
+      return "shifted_cone";
+    case cdbcm::laws::cohesive_envelope::box:
+      return "box";
+    default:
+      return "mohr_coulomb";
+  }
+}
+
 std::string spec_json(const cdbcm::scenarios::crushing_spec& s) {
   std::string j = "  \"spec\": {\n";
   j += "    \"sides\": " + std::to_string(s.sides) + ",\n";
@@ -240,6 +264,7 @@ std::string spec_json(const cdbcm::scenarios::crushing_spec& s) {
   j += "    \"epsilon_m\": " + num(s.epsilon) + ",\n";
   j += "    \"mu\": " + num(s.mu) + ",\n";
   j += "    \"platen_mu\": " + num(s.platen_mu) + ",\n";
+  j += "    \"envelope\": \"" + std::string(envelope_name(s.envelope)) + "\",\n";
   j += "    \"platen_speed_m_per_s\": " + num(s.platen_speed) + ",\n";
   j += "    \"time_step_s\": " + num(s.time_step) + ",\n";
   j += "    \"tolerance\": " + num(s.tolerance) + ",\n";
@@ -357,6 +382,7 @@ int main(int argc, char** argv) {
       j += "    \"mean_peak_force_N_per_m\": " + num(sp.mean) + ",\n";
       j += "    \"mean_F_over_CnD\": " + num(st.mean) + ",\n";
       j += "    \"cv_F_over_CnD\": " + num(st.cv) + ",\n";
+      j += "    \"median_F_over_CnD\": " + num(st.median) + ",\n";
       j += "    \"min_F_over_CnD\": " + num(st.min) + ",\n";
       j += "    \"max_F_over_CnD\": " + num(st.max) + ",\n";
       j += "    \"weibull_modulus\": " + num(st.weibull_modulus) + ",\n";
@@ -369,9 +395,10 @@ int main(int argc, char** argv) {
 
     const auto& s = o.spec;
     std::printf(
-        "%d-gon D = %g m, d_cell = %g m, alpha = %g, C_n = %g Pa, mu = %g, platen mu = %g, %g m/s, h = %g "
-        "s\n",
-        s.sides, s.diameter, s.d_cell, s.alpha, s.c_n, s.mu, s.platen_mu, s.platen_speed, s.time_step);
+        "%d-gon D = %g m, d_cell = %g m, alpha = %g, C_n = %g Pa, mu = %g, platen mu = %g, %s envelope, "
+        "%g m/s, h = %g s\n",
+        s.sides, s.diameter, s.d_cell, s.alpha, s.c_n, s.mu, s.platen_mu, envelope_name(s.envelope),
+        s.platen_speed, s.time_step);
     std::printf("seed %llu: %u cells, %u bonds, peak %.6g N/m, F/(C_n D) = %.4f, approach/D at peak %.5f, ",
                 static_cast<unsigned long long>(s.seed), first.cells, first.bonds, first.peak_force,
                 first.peak_force / (s.c_n * s.diameter), first.approach_at_peak / s.diameter);
@@ -382,9 +409,9 @@ int main(int argc, char** argv) {
       std::printf("never split, %zu fragments\n", first.fragments.size());
     if (o.seeds > 1) {
       std::printf(
-          "%lld seeds: F/(C_n D) mean %.4f, CV %.3f, min %.4f, max %.4f, Weibull modulus %.2f; "
+          "%lld seeds: F/(C_n D) mean %.4f, CV %.3f, median %.4f, min %.4f, max %.4f, Weibull modulus %.2f; "
           "mean peak %.6g N/m; %lld never split\n",
-          o.seeds, st.mean, st.cv, st.min, st.max, st.weibull_modulus, sp.mean,
+          o.seeds, st.mean, st.cv, st.median, st.min, st.max, st.weibull_modulus, sp.mean,
           static_cast<long long>(unsplit));
     }
     std::printf("steps %llu, unconverged %llu, %.1f s of wall time; outputs in %s\n",
