@@ -10,20 +10,23 @@
 //
 // Scene (built once per process, static, shared by the cases):
 //   1. scenarios::fill_drum with the drum benchmark's spec (750 pentagons, 25 balls) in a rigid
-//      simulation<default_config> with scenarios::drum_flow_parameters() (h = 5e-4 s, cap 200
-//      sweeps), drum at rest, settled for 0.3 s;
+//      simulation<default_config> with scenarios::drum_flow_parameters() (h = 5e-4 s) but at most
+//      50 sweeps per step, drum at rest, settled for 0.3 s;
 //   2. at rest: a simulation<bcm_config> gets the drum (omega 0), every ball as a rigid body
 //      (world polygon, density, velocity, omega) and every pentagon through
 //      particle_set::add_particle (world polygon, density, velocity, omega: the cells inherit its
 //      rigid motion); 3 warm-up BCM steps;
 //   3. under shear: the settled rigid scene is driven at 50 rpm (omega 5.236 rad/s) for 0.2 s
-//      (cap 100 sweeps) so that the bed flows, then copied the same way with the drum at 50 rpm;
-//      10 warm-up BCM steps.
-// The warm-up BCM steps run with a 100-sweep cap to keep the smoke run of the CI cheap (the
-// whole scene costs about 15 s there); the measured steps use the 1000-sweep cap.
+//      (at most 50 sweeps) so that the bed flows, then copied the same way with the drum at
+//      50 rpm; 5 warm-up BCM steps.
+// The rigid phases and the warm-up BCM steps (at most 100 sweeps) are cheap so that the smoke run
+// of the CI (--benchmark_min_time=0.001: one measured step per case) stays short; the measured
+// steps use the 1000-sweep cap.
 //
-// Counters are means per measured step. ns_per_contact_iteration = solve time /
-// (active points * sweeps). BM_bcm_packing_tessellation regenerates the 750 parents' cells
+// Counters are means per measured step (of the last run of a case); stage times are wall clock.
+// nlgs_iterations = sweeps per step, ns_per_contact_iteration = solve time / (active points *
+// sweeps), final_e_mean/final_e_max = residuals of the last checked sweep (converged needs
+// e_mean < 1e-4 and e_max < 16.666e-4). BM_bcm_packing_tessellation regenerates the 750 parents' cells
 // (voronoi::tessellate only) and reports cells per second; the build_* counters time the whole
 // construction of the at-rest packing (tessellation, bodies, bonds, exclusions).
 #include <benchmark/benchmark.h>
@@ -50,9 +53,9 @@ using bcm_simulation = cdbcm::simulation<bcm_config>;
 
 constexpr double drum_omega_50rpm = 50 * 2 * std::numbers::pi / 60;  // 5.236 rad/s
 constexpr int balls = 25;
-constexpr int rigid_settle_steps = 600;                       // 0.3 s at h = 5e-4 s
-constexpr int rigid_shear_steps = 400;                        // 0.2 s at 50 rpm, at most 100 sweeps per step
-constexpr int warm_up_at_rest = 3, warm_up_under_shear = 10;  // BCM steps, at most 100 sweeps each
+constexpr int rigid_settle_steps = 600;                      // 0.3 s at h = 5e-4 s
+constexpr int rigid_shear_steps = 400;                       // 0.2 s at 50 rpm, at most 100 sweeps per step
+constexpr int warm_up_at_rest = 3, warm_up_under_shear = 5;  // BCM steps, at most 100 sweeps each
 const cdbcm::tessellation::voronoi cell_generator{.d_cell = 5e-4, .alpha = 0.5};
 
 cdbcm::scenarios::drum_fill_spec packing_spec() {
@@ -66,6 +69,7 @@ cdbcm::scenarios::drum_fill_spec packing_spec() {
 struct scene_timings {
   double rigid_settle = 0, rigid_shear = 0;
   double settled_kinetic_energy = 0;  // J/m, of the rigid scene after settling
+  double sheared_kinetic_energy = 0;  // J/m, of the rigid scene after 0.2 s at 50 rpm
 };
 scene_timings& timings() {
   static scene_timings t;
@@ -81,6 +85,9 @@ const cdbcm::simulation<>& settled_rigid() {
   static const std::unique_ptr<cdbcm::simulation<>> sim = [] {
     auto s = std::make_unique<cdbcm::simulation<>>(cdbcm::scenarios::drum_flow_parameters(),
                                                    cdbcm::laws::signorini_coulomb{0.4});
+    auto solver = s->parameters().solver;
+    solver.max_iterations = 50;
+    s->set_solver_parameters(solver);
     cdbcm::scenarios::fill_drum(*s, packing_spec());
     s->drums()[0].omega = 0;
     const auto t0 = std::chrono::steady_clock::now();
@@ -97,12 +104,10 @@ const cdbcm::simulation<>& sheared_rigid() {
   static const std::unique_ptr<cdbcm::simulation<>> sim = [] {
     auto s = std::make_unique<cdbcm::simulation<>>(settled_rigid());
     s->drums()[0].omega = drum_omega_50rpm;
-    auto solver = s->parameters().solver;
-    solver.max_iterations = 100;
-    s->set_solver_parameters(solver);
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < rigid_shear_steps; ++k) s->step();
     timings().rigid_shear = seconds_since(t0);
+    timings().sheared_kinetic_energy = s->kinetic_energy();
     return s;
   }();
   return *sim;
@@ -180,6 +185,7 @@ void set_scene_counters(benchmark::State& state, packing& pk) {
   state.counters["setup_rigid_settle_s"] = timings().rigid_settle;
   state.counters["setup_rigid_shear_s"] = timings().rigid_shear;
   state.counters["settled_rigid_kinetic_J_per_m"] = timings().settled_kinetic_energy;
+  state.counters["sheared_rigid_kinetic_J_per_m"] = timings().sheared_kinetic_energy;
 }
 
 void run_steps(benchmark::State& state, packing& pk) {
@@ -215,8 +221,8 @@ void run_steps(benchmark::State& state, packing& pk) {
   state.counters["bonded_points"] = bonded / steps;
   state.counters["frictional_points"] = frictional / steps;
   state.counters["active_points"] = active / steps;
-  state.counters["iterations"] = iterations / steps;
-  state.counters["max_iterations_seen"] = max_iterations;
+  state.counters["nlgs_iterations"] = iterations / steps;  // sweeps ("iterations" is taken in the JSON)
+  state.counters["nlgs_max_iterations"] = max_iterations;
   state.counters["converged_fraction"] = converged / steps;
   state.counters["final_e_mean"] = e_mean / steps;  // residuals of the last checked sweep
   state.counters["final_e_max"] = e_max / steps;
