@@ -10,3 +10,9 @@ foreach(dir IN LISTS CDBCM_APP_DIRS)
     endif()
   endif()
 endforeach()
+
+# The mill program reads its JSON config with nlohmann_json (Debian's nlohmann-json3-dev).
+if(TARGET cdbcm-mill)
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(cdbcm-mill PRIVATE nlohmann_json::nlohmann_json)
+endif()

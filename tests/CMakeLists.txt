@@ -58,6 +58,34 @@ if(CDBCM_BUILD_APPS)
   set_tests_properties(fc2d/help PROPERTIES PASS_REGULAR_EXPRESSION "usage: cdbcm-fc2d" LABELS fc2d)
 endif()
 
+# The mill program end to end: a short run whose outputs are checked against docs/mill.md by
+# tools/check_mill_run.py, the build-only report, and config errors named before any work.
+if(CDBCM_BUILD_APPS)
+  find_program(CDBCM_PYTHON3 NAMES python3 HINTS /usr/bin)
+  set(CDBCM_MILL_RUN "${CMAKE_CURRENT_BINARY_DIR}/mill_short_run")
+  add_test(NAME mill/short_run
+           COMMAND cdbcm-mill --preset demo --set drum.revolutions=0.02 --set output.samples=10
+                   --set output.vtk_interval=0.005 --set numerics.time_step=5e-5 --output-dir "${CDBCM_MILL_RUN}")
+  set_tests_properties(mill/short_run PROPERTIES FIXTURES_SETUP mill_short_run LABELS mill)
+  if(CDBCM_PYTHON3)
+    add_test(NAME mill/short_run_outputs
+             COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/check_mill_run.py" "${CDBCM_MILL_RUN}" 0.02 10)
+    set_tests_properties(mill/short_run_outputs PROPERTIES FIXTURES_REQUIRED mill_short_run LABELS mill)
+  endif()
+  add_test(NAME mill/build_only_report COMMAND cdbcm-mill --preset ball_number_25 --build-only)
+  set_tests_properties(mill/build_only_report PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "\"table2_U\": 3\\.[01][0-9]*,")
+  add_test(NAME mill/unknown_key_rejected COMMAND cdbcm-mill --set drum.bogus=1 --build-only)
+  set_tests_properties(mill/unknown_key_rejected PROPERTIES LABELS mill PASS_REGULAR_EXPRESSION "drum\\.bogus")
+  add_test(NAME mill/out_of_range_rejected COMMAND cdbcm-mill --set material.alpha=1.5 --build-only)
+  set_tests_properties(mill/out_of_range_rejected PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "material\\.alpha.*1\\.5")
+  add_test(NAME mill/missing_config_rejected COMMAND cdbcm-mill --config "${CMAKE_CURRENT_BINARY_DIR}/no_such_file.json")
+  set_tests_properties(mill/missing_config_rejected PROPERTIES LABELS mill PASS_REGULAR_EXPRESSION "cannot open")
+  add_test(NAME mill/unknown_option_rejected COMMAND cdbcm-mill --frobnicate)
+  set_tests_properties(mill/unknown_option_rejected PROPERTIES LABELS mill PASS_REGULAR_EXPRESSION "--frobnicate")
+endif()
+
 # libFuzzer harness of the FC2D reader: built only by clang; the CTest case replays the
 # regression inputs and the data files once (scripts/fuzz-fc2d.sh runs the real campaign).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

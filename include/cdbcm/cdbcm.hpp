@@ -35,6 +35,7 @@
 #include "cdbcm/laws/local_problem.hpp"
 #include "cdbcm/laws/signorini_coulomb.hpp"
 #include "cdbcm/mill/mill_config.hpp"
+#include "cdbcm/mill/sample_builder.hpp"
 #include "cdbcm/random.hpp"
 #include "cdbcm/restitution/concepts.hpp"
 #include "cdbcm/restitution/weighted_mean.hpp"

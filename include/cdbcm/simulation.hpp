@@ -237,6 +237,8 @@ class simulation {
   const body::body_store& bodies() const { return bodies_; }
   std::span<body::drum_wall> drums() { return drums_; }
   std::span<body::plane_wall> planes() { return planes_; }
+  std::span<const body::drum_wall> drums() const { return drums_; }
+  std::span<const body::plane_wall> planes() const { return planes_; }
   const simulation_parameters& parameters() const { return params_; }
   /// Changes the solver settings between steps (for example a tighter tolerance for a phase of a run).
   void set_solver_parameters(const solver::solver_parameters& solver) {
@@ -253,6 +255,9 @@ class simulation {
   std::span<const solver::contact_row> contacts() const { return rows_; }
   std::span<const contact_info> contact_infos() const { return infos_; }
   std::span<const laws::contact_status> contact_statuses() const { return status_; }
+  /// Work of each point's impulse in the last step, R.(u+ + u-)/2 (J/m; <= 0 when it dissipates;
+  /// 0 for inactive points). Sums to step_report::contact_work.
+  std::span<const double> contact_work() const { return point_work_; }
 
   // --- energies (J/m) ------------------------------------------------------------------------
   double kinetic_energy() const {
@@ -400,6 +405,7 @@ class simulation {
   // Bonded points are persistent: their frame is rebuilt each step from the material points
   // stored in both bodies' frames, at the intermediate configuration.
   void push_bond_points() {
+    bond_offset_t_.resize(bond_points_.size());
     for (std::uint32_t k = 0; k < bonds_.size(); ++k) {
       const auto& bond = bonds_[k];
       if (!bond.alive) continue;
@@ -410,6 +416,7 @@ class simulation {
         const geometry::vec2 xi = ra * bp.local_a + q_mid_[bond.a], xj = rb * bp.local_b + q_mid_[bond.b];
         const geometry::vec2 n = rb * bp.normal_b;
         const contact::contact_point point{0.5 * (xi + xj), n, (xi - xj).dot(n), 0x80000000u | (2 * k + e)};
+        bond_offset_t_[2 * k + e] = (xi - xj).dot(geometry::perp(n));
         const solver::contact_key key{solver::pair_key(std::min(bond.a, bond.b), std::max(bond.a, bond.b)),
                                       point.feature};
         push_point(point, bond.a, bond.b, key, contact_source::bond, 2 * k + e);
@@ -519,6 +526,17 @@ class simulation {
       const laws::velocity2 u_minus =
           solver::relative_velocity(c, velocity_minus_[c.i], velocity_minus_[c.j]);
       c.shift = restitution_.shift(u_minus);
+      if constexpr (laws::BondingLaw<law_type>) {
+        // An intact point carries no restitution; its shift is the drift velocity of (B4): the
+        // displacement at the start of the step (geometric, from the intermediate configuration)
+        // minus the plastic one, over theta h.
+        if (info.source == contact_source::bond && law_type::is_bonded(states_[a])) {
+          const laws::velocity2 plastic = law_type::plastic_displacement(states_[a]);
+          const double lag = (1 - params_.theta) * params_.time_step;
+          c.shift = {(bond_offset_t_[info.source_index] - lag * u_minus.t - plastic.t) / theta_h,
+                     (c.gap - lag * u_minus.n - plastic.n) / theta_h};
+        }
+      }
 
       laws::local_problem p;
       p.w_tt = c.w_tt;
@@ -545,15 +563,17 @@ class simulation {
     return warm;
   }
 
-  void account_energy(step_report& report) const {
+  void account_energy(step_report& report) {
     const auto vel = bodies_.velocities();
+    point_work_.assign(rows_.size(), 0.0);
     for (const std::uint32_t a : active_) {
       const auto& c = rows_[a];
       if (c.r_t == 0 && c.r_n == 0) continue;
       const laws::velocity2 u_plus = solver::relative_velocity(c, vel[c.i], vel[c.j]);
       const laws::velocity2 u_minus =
           solver::relative_velocity(c, velocity_minus_[c.i], velocity_minus_[c.j]);
-      report.contact_work += 0.5 * (c.r_t * (u_plus.t + u_minus.t) + c.r_n * (u_plus.n + u_minus.n));
+      point_work_[a] = 0.5 * (c.r_t * (u_plus.t + u_minus.t) + c.r_n * (u_plus.n + u_minus.n));
+      report.contact_work += point_work_[a];
       report.wall_work += c.r_t * c.wall_t + c.r_n * c.wall_n;
       if (u_minus.n > 0 && c.r_n > 0) ++report.separating_points;
     }
@@ -612,6 +632,8 @@ class simulation {
   std::vector<std::vector<body::body_index>> excluded_partners_;
   std::vector<breakage_event> events_;
   std::vector<std::uint8_t> just_broke_;
+  std::vector<double> point_work_;
+  std::vector<double> bond_offset_t_;  // per bond point: tangential offset t.(x_i - x_j) (m)
   double impulse_floor_ = 0;
   double velocity_floor_ = 0;
 };

@@ -200,7 +200,7 @@ TEST_CASE("demo: small drum at the paper's Froude number, tens of pentagons, a f
   CHECK(d.balls <= 6);
   CHECK(c.balls.density == 11000);
   CHECK(c.drum.revolutions == 2);
-  CHECK(c.numerics.time_step == 2e-5);
+  CHECK(c.numerics.time_step == 5e-5);
   CHECK(c.material.d_cell == 5e-4);
   CHECK(d.filling_degree < 1);
 }

@@ -39,6 +39,13 @@ struct bonded_cell {
   double epsilon = 1e-6;  ///< distance threshold (m), > 0
   double mu = 0.4;        ///< friction coefficient in the Mohr-Coulomb envelope of intact points, >= 0
   cohesive_envelope envelope = cohesive_envelope::mohr_coulomb;
+  /// Fraction in [0, 1] of an intact point's positional drift (geometric relative displacement
+  /// minus the plastic one) corrected in each step. Velocity-level constraints solved to a finite
+  /// tolerance let bonded cells creep apart or into each other by many epsilon over a run; this
+  /// pulls them back without touching Delta (docs/decisions.md).
+  double drift_correction = 0.2;
+  /// Drift (in units of epsilon) left alone: only the part beyond it is corrected. >= 0.
+  double drift_band = 0.1;
   Friction friction{};  ///< law of broken and never-bonded points
 
   /// State of a point detected by the narrow phase: never bonded.
@@ -57,6 +64,7 @@ struct bonded_cell {
   }
 
   static bool is_bonded(const point_state& s) { return s.bonded; }
+  static velocity2 plastic_displacement(const point_state& s) { return {s.delta_t, s.delta_n}; }
 
   bool is_active(const local_problem& p, const point_state& s) const {
     return s.bonded || friction.is_active(p, s.friction);
@@ -66,7 +74,17 @@ struct bonded_cell {
     if (!s.bonded) return friction.solve_local(p, s.friction);
     const double n_c = c_n * s.length * p.time_step;
     const shear_envelope shear = make_shear_envelope(envelope, n_c, beta * n_c, mu);
-    return solve_cohesive_local(p.w_tt, p.w_tn, p.w_nn, p.b_t, p.b_n, n_c, shear);
+    // While sticking the target is w = u+ + k (excess drift) / (theta h) = 0, the excess being the
+    // part of the drift beyond the dead band: small drifts, which the finite solve leaves
+    // anyway, are not chased, and the drift stays bounded by about drift_band epsilon.
+    const double band = drift_band * epsilon;
+    const auto excess = [&](double drift_velocity) {
+      const double d = drift_velocity * p.theta_h;
+      const double beyond = std::max(std::abs(d) - band, 0.0);
+      return drift_correction * std::copysign(beyond, d) / p.theta_h;
+    };
+    return solve_cohesive_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + excess(p.restitution_shift.t),
+                                p.b_n + excess(p.restitution_shift.n), n_c, shear);
   }
 
   /// End-of-step update of an intact point from its relative velocities at the start and the end
@@ -89,6 +107,8 @@ struct bonded_cell {
     require_non_negative("contact_law.beta", beta);
     require_positive("contact_law.epsilon", epsilon);
     require_non_negative("contact_law.mu", mu);
+    require_in_range("contact_law.drift_correction", drift_correction, 0.0, 1.0);
+    require_non_negative("contact_law.drift_band", drift_band);
     friction.validate();
   }
 };

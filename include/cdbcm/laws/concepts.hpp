@@ -45,12 +45,18 @@ concept ContactLaw = std::copyable<L> && std::default_initializable<L> && requir
 ///  (B2) L::is_bonded(state) -> bool: whether the point is still intact;
 ///  (B3) law.advance(state, u_minus, u_plus, status, h, theta) -> bool: the end-of-step update of an
 ///       intact point from its relative velocities and final status; true when it broke in this step.
+///  (B4) L::plastic_displacement(state) -> velocity2: the relative displacement (t, n) of the two
+///       material points that the law accounts for (m). For an intact point the simulator passes in
+///       local_problem::restitution_shift the drift velocity (geometric - plastic displacement) / (theta h),
+///       the positional error that a finite Gauss-Seidel solve leaves, and the law decides how much
+///       of it to correct in the step.
 template <class L>
 concept BondingLaw = ContactLaw<L> &&
     requires(const L& law, typename L::point_state& s, const velocity2& u, contact_status status, double x) {
   { law.make_bond_point(x) } -> std::same_as<typename L::point_state>;
   { L::is_bonded(s) } -> std::same_as<bool>;
   { law.advance(s, u, u, status, x, x) } -> std::same_as<bool>;
+  { L::plastic_displacement(s) } -> std::same_as<velocity2>;
 };
 
 /// Whether L provides the optional requirement (7) of ContactLaw.

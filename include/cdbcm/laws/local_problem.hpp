@@ -30,10 +30,12 @@ struct velocity2 {
 struct local_problem {
   double w_tt = 0, w_tn = 0, w_nn = 0;  ///< symmetric positive definite Delassus block (m/s per N s/m)
   double b_t = 0, b_n = 0;              ///< end-of-step relative velocity without this point's impulse (m/s)
-  velocity2 restitution_shift;  ///< E u- from the restitution rule; a law adds it if it uses restitution
-  double gap = 0;               ///< gap at the intermediate configuration q_m (m), < 0 in overlap
-  double theta_h = 0;           ///< theta times the time step (s)
-  double time_step = 0;         ///< h (s)
+  /// E u- from the restitution rule (a law adds it if it uses restitution); for an intact bonded point,
+  /// the drift velocity of BondingLaw (B4) instead.
+  velocity2 restitution_shift;
+  double gap = 0;        ///< gap at the intermediate configuration q_m (m), < 0 in overlap
+  double theta_h = 0;    ///< theta times the time step (s)
+  double time_step = 0;  ///< h (s)
 };
 
 /// Which kind of pair a contact point belongs to, for laws whose parameters depend on it.

@@ -1,0 +1,372 @@
+// cdbcm-mill: grinding of breakable pentagons by unbreakable balls in a rotating drum, the main
+// job of cdbcm (docs/mill.md). It builds the sample (placement, settling, tessellation), runs the
+// drum for the configured revolutions and writes, in the run folder:
+//   manifest.json        resolved config, derived numbers, builder report, policies, version
+//   timeseries.csv       `output.samples` rows: sizes, specific surface, fragments, energies
+//   breakage_events.csv  every bonded point that broke: time, revolution, drum-frame position
+//   frames/*.vtp, run.pvd   ParaView snapshots (cells with damage and fragment ids, contacts)
+//   summary.json         the end state and the wall time
+// Usage: cdbcm-mill [--preset NAME] [--config FILE] [--set key=value]... [--output-dir DIR]
+//                   [--build-only] [--list-presets] [--help]
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cdbcm/io/atomic_file.hpp"
+#include "cdbcm/io/progress_bar.hpp"
+#include "cdbcm/io/vtk_writer.hpp"
+#include "cdbcm/mill/mill_config.hpp"
+#include "cdbcm/mill/sample_builder.hpp"
+#include "cdbcm/version.hpp"
+#include "config_file.hpp"
+
+namespace {
+using namespace cdbcm;
+namespace fs = std::filesystem;
+
+std::atomic<bool> interrupted{false};
+extern "C" void on_interrupt(int) {
+  interrupted = true;
+}
+
+constexpr const char* usage =
+    "usage: cdbcm-mill [--preset NAME] [--config FILE] [--set key=value]... [--output-dir DIR]\n"
+    "                  [--build-only] [--list-presets] [--help]\n"
+    "  --preset NAME   start from a preset (default: demo); see --list-presets\n"
+    "  --config FILE   JSON config read on top of the preset (docs/mill.md)\n"
+    "  --set k=v       override one key, e.g. --set drum.revolutions=1 --set seed=7\n"
+    "  --output-dir D  run folder (default: mill_runs/<preset>)\n"
+    "  --build-only    build the sample without settling, print the builder report as JSON, exit\n";
+
+// Contact classes of the energy budget.
+enum contact_class { ball_ball, ball_powder, powder_powder, wall_ball, wall_powder, bond, class_count };
+constexpr const char* class_names[class_count] = {"ball_ball", "ball_powder", "powder_powder",
+                                                  "wall_ball", "wall_powder", "bond_breakage"};
+
+struct options {
+  std::string preset = "demo";
+  std::vector<std::string> configs, overrides;
+  fs::path output_dir;
+  bool build_only = false;
+};
+
+options parse(int argc, char** argv) {
+  options o;
+  for (int k = 1; k < argc; ++k) {
+    const std::string a = argv[k];
+    const auto value = [&]() -> std::string {
+      if (k + 1 >= argc) throw input_error(a, "needs a value");
+      return argv[++k];
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(usage, stdout);
+      std::exit(0);
+    } else if (a == "--list-presets") {
+      for (const auto name : mill::preset_names()) std::printf("%.*s\n", int(name.size()), name.data());
+      std::exit(0);
+    } else if (a == "--preset") {
+      o.preset = value();
+    } else if (a == "--config") {
+      o.configs.push_back(value());
+    } else if (a == "--set") {
+      o.overrides.push_back(value());
+    } else if (a == "--output-dir") {
+      o.output_dir = value();
+    } else if (a == "--build-only") {
+      o.build_only = true;
+    } else {
+      throw input_error(a, "unknown option (see --help)");
+    }
+  }
+  if (o.output_dir.empty()) o.output_dir = fs::path("mill_runs") / o.preset;
+  return o;
+}
+
+nlohmann::json report_json(const mill::mill_derived& d, const mill::build_report& r) {
+  nlohmann::json j = mill_app::to_json(d);
+  j["particles"] = r.particles;
+  j["cells"] = r.cells;
+  j["bonds"] = r.bonds;
+  j["balls"] = r.balls;
+  j["powder_area"] = r.powder_area;
+  j["ball_area"] = r.ball_area;
+  j["ball_to_powder_ratio"] = r.powder_area > 0 ? r.ball_area / r.powder_area : 0.0;
+  j["d0_number_mean"] = r.d0_number_mean;
+  j["d0_area_weighted"] = r.d0_area_weighted;
+  // Table 2's D_b/<d0> from the analytic area-weighted <d0>; the measured one from the sample.
+  j["ball_to_d0_measured"] =
+      r.d0_area_weighted > 0 ? d.ball_to_d0 * d.d0_area_weighted / r.d0_area_weighted : 0.0;
+  j["specific_surface_0"] = r.s0;
+  j["settled"] = r.settled;
+  j["settle_time"] = r.settle_time;
+  j["settle_steps"] = r.settle_steps;
+  j["settle_kinetic_ratio"] = r.settle_kinetic_ratio;
+  return j;
+}
+
+std::string number(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const options opt = parse(argc, argv);
+    mill::mill_config config = mill::preset(opt.preset);
+    for (const auto& file : opt.configs) config = mill_app::load_config(file, config);
+    for (const auto& o : opt.overrides) mill_app::apply_override(config, o);
+    config.validate();
+    const mill::mill_derived derived = mill::derive(config);
+
+    if (opt.build_only) {
+      const auto sample = mill::build_sample(config, {}, false);
+      std::cout << report_json(derived, sample.report).dump(2) << '\n';
+      return 0;
+    }
+
+    fs::create_directories(opt.output_dir / "frames");
+    std::fprintf(stderr, "cdbcm-mill %s: preset %s, %d balls of %.0f mm, powder %.3g m^2, %.3g revolutions\n",
+                 std::string(version_string).c_str(), opt.preset.c_str(), derived.balls,
+                 1e3 * config.balls.diameter, config.powder.area, config.drum.revolutions);
+    io::progress_bar settle_bar;
+    auto sample = mill::build_sample(config, [&](double t, double ratio) {
+      settle_bar.update(t / config.output.settle_max_time,
+                        "settling: t " + number(t) + " s, E_kin/E_released " + number(ratio));
+    });
+    settle_bar.finish("settled in " + number(sample.report.settle_time) + " s (" +
+                      (sample.report.settled ? "at rest" : "time limit reached") + ")");
+    auto& sim = sample.sim;
+    auto& particles = sample.particles;
+    const mill::build_report& rep = sample.report;
+    std::fprintf(
+        stderr,
+        "sample: %u particles, %u cells, %u bonds, %u balls; <d0> = %.3f mm (area-weighted %.3f mm)\n",
+        rep.particles, rep.cells, rep.bonds, rep.balls, 1e3 * rep.d0_number_mean, 1e3 * rep.d0_area_weighted);
+
+    nlohmann::json manifest;
+    manifest["program"] = "cdbcm-mill";
+    manifest["version"] = std::string(version_string);
+    manifest["preset"] = opt.preset;
+    manifest["config"] = mill_app::to_json(config);
+    manifest["builder_report"] = report_json(derived, rep);
+    manifest["policies"] = {{"contact_law", std::string(mill::mill_simulation_config::contact_law::name)},
+                            {"restitution", std::string(mill::mill_simulation_config::restitution::name)},
+                            {"sweep_order", std::string(mill::mill_simulation_config::sweep_order::name)},
+                            {"tessellation", std::string(tessellation::voronoi::name)}};
+    manifest["build"] = {{"compiler", __VERSION__},
+#ifdef NDEBUG
+                         {"assertions", false},
+#else
+                         {"assertions", true},
+#endif
+                         {"fp_contract", "off"}};
+    io::write_file_atomically(opt.output_dir / "manifest.json", manifest.dump(2) + "\n");
+
+    std::vector<std::uint8_t> is_ball(sim.bodies().size(), 0);
+    for (const auto b : sample.balls) is_ball[b] = 1;
+
+    std::ofstream series(opt.output_dir / "timeseries.csv");
+    series
+        << "time,revolutions,mean_size_ratio,mean_size_ratio_area_weighted,specific_surface_ratio,fragments,"
+           "broken_bonds,broken_points,mean_damage,kinetic_energy";
+    for (const char* n : class_names) series << ",dissipated_" << n;
+    series << ",drum_work,iterations_mean,iterations_max,unconverged_steps,residual,contacts\n";
+    std::ofstream events_csv(opt.output_dir / "breakage_events.csv");
+    events_csv << "time,revolution,x_drum,y_drum,parent,cell_i,cell_j,mode\n";
+
+    const double h = config.numerics.time_step;
+    const double duration = derived.duration;
+    const auto total_steps = static_cast<std::uint64_t>(std::llround(duration / h));
+    const double omega = derived.omega;
+    double dissipated[class_count] = {0, 0, 0, 0, 0, 0};
+    double drum_work = 0;
+    std::uint64_t broken_points = 0, unconverged = 0, iterations_sum = 0, steps_in_sample = 0;
+    int iterations_max = 0;
+    double residual = 0;
+    std::size_t events_written = 0;
+    const bcm::sample_measures m0 = particles.measure(sim);
+    int sample_index = 0;
+    int frame_index = 0;
+    double next_frame = 0;
+    io::pvd_series pvd(opt.output_dir / "run.pvd");
+
+    auto write_row = [&](const step_report* last) {
+      const bcm::sample_measures m = particles.measure(sim);
+      std::uint32_t dead = 0;
+      for (std::uint32_t k = 0; k < sim.bond_count(); ++k) dead += !sim.bond_alive(k);
+      series << number(sim.time()) << ',' << number(sim.time() * config.drum.rpm / 60) << ','
+             << number(m.number_mean_size / m0.number_mean_size) << ','
+             << number(m.area_weighted_mean_size / m0.area_weighted_mean_size) << ','
+             << number(m.specific_surface / m0.specific_surface) << ',' << m.fragments << ',' << dead << ','
+             << broken_points << ',' << number(m.mean_damage) << ',' << number(sim.kinetic_energy());
+      for (double e : dissipated) series << ',' << number(e);
+      series << ',' << number(drum_work) << ','
+             << number(steps_in_sample ? double(iterations_sum) / double(steps_in_sample) : 0.0) << ','
+             << iterations_max << ',' << unconverged << ',' << number(residual) << ','
+             << (last ? last->contacts : 0u) << '\n';
+      series.flush();
+      iterations_sum = 0;
+      steps_in_sample = 0;
+      iterations_max = 0;
+    };
+    auto write_frame = [&]() {
+      io::polygon_frame cells;
+      std::vector<double> damage, fragment, parent, kind;
+      std::vector<std::array<double, 3>> velocity;
+      const auto& b = sim.bodies();
+      for (body::body_index k = 0; k < b.size(); ++k) {
+        const auto poly = b.world_polygon(k);
+        for (const auto& v : poly) {
+          cells.x.push_back(v.x());
+          cells.y.push_back(v.y());
+        }
+        cells.offsets.push_back(static_cast<std::uint32_t>(cells.x.size()));
+        const bcm::parent_index p = particles.parent_of(k);
+        damage.push_back(p == bcm::no_parent ? 0.0 : particles.damage(sim, p));
+        fragment.push_back(static_cast<double>(particles.fragment_of(k)));
+        parent.push_back(p == bcm::no_parent ? -1.0 : static_cast<double>(p));
+        kind.push_back(is_ball[k] ? 1.0 : 0.0);
+        velocity.push_back({b.velocity(k).x(), b.velocity(k).y(), 0.0});
+      }
+      cells.scalars = {{"damage", damage}, {"fragment", fragment}, {"parent", parent}, {"kind", kind}};
+      cells.vectors = {{"velocity", velocity}};
+      io::line_frame lines;
+      std::vector<double> impulse, klass;
+      const auto rows = sim.contacts();
+      const auto infos = sim.contact_infos();
+      for (std::size_t a = 0; a < rows.size(); ++a) {
+        if (rows[a].r_n <= 0) continue;
+        const geometry::vec2 xi = b.position(rows[a].i);
+        const geometry::vec2 xj =
+            infos[a].source == contact_source::drum ? infos[a].position : b.position(rows[a].j);
+        lines.x0.push_back(xi.x());
+        lines.y0.push_back(xi.y());
+        lines.x1.push_back(xj.x());
+        lines.y1.push_back(xj.y());
+        impulse.push_back(rows[a].r_n);
+        klass.push_back(static_cast<double>(infos[a].source));
+      }
+      lines.scalars = {{"normal_impulse", impulse}, {"source", klass}};
+      char name[64];
+      std::snprintf(name, sizeof name, "frames/cells_%05d.vtp", frame_index);
+      io::write_vtp(opt.output_dir / name, cells);
+      pvd.add(sim.time(), name, 0);
+      std::snprintf(name, sizeof name, "frames/contacts_%05d.vtp", frame_index);
+      io::write_vtp(opt.output_dir / name, lines);
+      pvd.add(sim.time(), name, 1);
+      ++frame_index;
+    };
+
+    std::signal(SIGINT, on_interrupt);
+    std::signal(SIGTERM, on_interrupt);
+    write_row(nullptr);
+    if (config.output.vtk_interval > 0) {
+      write_frame();
+      next_frame = config.output.vtk_interval;
+    }
+    io::progress_bar bar;
+    step_report r;
+    for (std::uint64_t s = 0; s < total_steps && !interrupted; ++s) {
+      r = sim.step();
+      iterations_sum += static_cast<std::uint64_t>(r.solve.iterations);
+      iterations_max = std::max(iterations_max, r.solve.iterations);
+      ++steps_in_sample;
+      unconverged += !r.solve.converged;
+      residual = r.solve.mean_change;
+      drum_work += r.wall_work;
+      const auto rows = sim.contacts();
+      const auto infos = sim.contact_infos();
+      const auto work = sim.contact_work();
+      for (std::size_t a = 0; a < rows.size(); ++a) {
+        if (work[a] == 0) continue;
+        int c;
+        switch (infos[a].source) {
+          case contact_source::bond:
+            c = bond;
+            break;
+          case contact_source::drum:
+            c = is_ball[rows[a].i] ? wall_ball : wall_powder;
+            break;
+          default: {
+            const int balls_in = is_ball[rows[a].i] + is_ball[rows[a].j];
+            c = balls_in == 2 ? ball_ball : balls_in == 1 ? ball_powder : powder_powder;
+          }
+        }
+        dissipated[c] -= work[a];
+      }
+      if (r.broken_points > 0) {
+        broken_points += r.broken_points;
+        particles.update(sim);
+        const auto ev = sim.breakage_events();
+        for (; events_written < ev.size(); ++events_written) {
+          const auto& e = ev[events_written];
+          const geometry::vec2 x = geometry::rotation(-omega * e.time) * e.position;
+          events_csv << number(e.time) << ',' << number(e.time * config.drum.rpm / 60) << ',' << number(x.x())
+                     << ',' << number(x.y()) << ',' << particles.parent_of(e.cell_i) << ',' << e.cell_i << ','
+                     << e.cell_j << ',' << (e.mode == breakage_mode::tension ? "tension" : "shear") << '\n';
+        }
+        events_csv.flush();
+      }
+      const double t = sim.time();
+      while (sample_index < config.output.samples &&
+             t >= (sample_index + 1) * duration / config.output.samples - 0.5 * h) {
+        ++sample_index;
+        write_row(&r);
+      }
+      if (config.output.vtk_interval > 0 && t >= next_frame - 0.5 * h) {
+        write_frame();
+        next_frame += config.output.vtk_interval;
+      }
+      const double rev = t * config.drum.rpm / 60;
+      bar.update(
+          double(s + 1) / double(total_steps),
+          "rev " + number(std::round(rev * 100) / 100) + "/" + number(config.drum.revolutions) + "  t " +
+              number(std::round(t * 1e3) / 1e3) + " s  broken " + std::to_string(broken_points) + "  " +
+              number(std::round(rev / std::max(bar.elapsed_seconds(), 1e-9) * 3600 * 10) / 10) + " rev/h");
+    }
+    bar.finish(interrupted ? "interrupted" : "done");
+    if (interrupted && steps_in_sample > 0) write_row(&r);
+
+    const bcm::sample_measures m = particles.measure(sim);
+    nlohmann::json summary = {
+        {"completed", !interrupted.load()},
+        {"time", sim.time()},
+        {"revolutions", sim.time() * config.drum.rpm / 60},
+        {"steps", sim.step_count()},
+        {"wall_seconds", bar.elapsed_seconds()},
+        {"mean_size_ratio", m.number_mean_size / m0.number_mean_size},
+        {"mean_size_ratio_area_weighted", m.area_weighted_mean_size / m0.area_weighted_mean_size},
+        {"specific_surface_ratio", m.specific_surface / m0.specific_surface},
+        {"fragments", m.fragments},
+        {"broken_points", broken_points},
+        {"mean_damage", m.mean_damage},
+        {"powder_area_initial", m0.powder_area},
+        {"powder_area_final", m.powder_area},
+        {"unconverged_steps", unconverged}};
+    io::write_file_atomically(opt.output_dir / "summary.json", summary.dump(2) + "\n");
+    std::fprintf(
+        stderr,
+        "%s after %.3g revolutions in %s: <d>/<d0> = %.4f, S/S0 = %.4f, %u fragments, %llu broken points, "
+        "%llu unconverged steps\noutputs in %s\n",
+        interrupted ? "stopped" : "finished", sim.time() * config.drum.rpm / 60,
+        io::progress_bar::format_duration(bar.elapsed_seconds()).c_str(),
+        m.number_mean_size / m0.number_mean_size, m.specific_surface / m0.specific_surface, m.fragments,
+        static_cast<unsigned long long>(broken_points), static_cast<unsigned long long>(unconverged),
+        opt.output_dir.string().c_str());
+    return interrupted ? 130 : 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cdbcm-mill: %s\n", e.what());
+    return 2;
+  }
+}

@@ -1,0 +1,222 @@
+#pragma once
+// Builds the initial state of a ball-mill run from a mill_config (physics.md sections 5.1 and 6):
+//   1. place the balls and rigid pentagons in the drum without overlap, on square lattices
+//      (balls on the lowest slots in random order, pentagons around and above them), pentagon
+//      sizes drawn uniform by area fraction until the powder area V_p is reached;
+//   2. settle them under gravity with the drum at rest until the kinetic energy is a small
+//      fraction of the potential energy released (or settle_max_time), as rigid bodies;
+//   3. tessellate every pentagon in place into bonded cells that inherit its rigid motion, and
+//      start the drum.
+// Settling is not part of the run: the returned simulation starts at t = 0.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "cdbcm/bcm/particle_set.hpp"
+#include "cdbcm/config.hpp"
+#include "cdbcm/error.hpp"
+#include "cdbcm/geometry/regular_polygon.hpp"
+#include "cdbcm/laws/bonded_cell.hpp"
+#include "cdbcm/mill/mill_config.hpp"
+#include "cdbcm/random.hpp"
+#include "cdbcm/simulation.hpp"
+#include "cdbcm/tessellation/concepts.hpp"
+#include "cdbcm/tessellation/voronoi.hpp"
+
+namespace cdbcm::mill {
+
+/// The simulator of the mill: the paper's BCM law (cells) with Coulomb friction afterwards and
+/// between all bodies, the weighted-mean restitution rule, shuffled sweeps.
+struct mill_simulation_config : default_config {
+  using contact_law = laws::bonded_cell<>;
+};
+
+/// What the builder made (the quantities a user checks before a long run).
+struct build_report {
+  std::uint32_t particles = 0, cells = 0, bonds = 0, balls = 0;
+  double powder_area = 0;  ///< placed V_p (m^2)
+  double ball_area = 0;    ///< placed V_b (m^2)
+  double settle_time = 0;  ///< simulated settling time (s)
+  std::uint64_t settle_steps = 0;
+  double settle_kinetic_ratio = 0;  ///< E_kin / (potential energy released) at the end of settling
+  bool settled = false;             ///< the ratio fell below settle_kinetic_threshold
+  double d0_number_mean = 0;        ///< measured on the tessellated sample (m)
+  double d0_area_weighted = 0;      ///< m
+  double s0 = 0;                    ///< initial specific surface P0 / A_p (1/m)
+};
+
+/// Settling stops once E_kin is below this fraction of the potential energy released.
+inline constexpr double settle_kinetic_threshold = 1e-4;
+
+template <SimulatorConfig C = mill_simulation_config>
+struct mill_sample {
+  simulation<C> sim;
+  bcm::particle_set particles;
+  std::vector<body::body_index> balls;  ///< body indices of the balls
+  build_report report;
+};
+
+/// Simulation parameters of the run from the config's numerics.
+inline simulation_parameters run_parameters(const mill_config& c) {
+  simulation_parameters p;
+  p.time_step = c.numerics.time_step;
+  p.alert_distance = c.numerics.alert_distance;
+  p.verlet_skin = c.numerics.verlet_skin;
+  p.seed = derive_seed(c.seed, 3);
+  p.solver.tolerance = c.numerics.tolerance;
+  p.solver.max_iterations = c.numerics.max_iterations;
+  return p;
+}
+
+inline laws::bonded_cell<> run_law(const mill_config& c) {
+  laws::bonded_cell<> law;
+  law.c_n = c.material.c_n;
+  law.beta = c.material.beta;
+  law.epsilon = c.material.epsilon;
+  law.mu = c.material.mu;
+  law.friction.mu = c.material.mu;
+  law.friction.wall_mu = c.drum.wall_mu;
+  return law;
+}
+
+/// Builds the sample. `on_settle(time, kinetic_ratio)` is called every 100 settling steps (for a
+/// progress display); `settle = false` skips step 2 (a build-only report: the counts are those
+/// of the placed, unsettled sample). Throws input_error, naming the quantity, if the config is
+/// invalid or the bodies do not fit in the drum.
+template <SimulatorConfig C = mill_simulation_config>
+mill_sample<C> build_sample(const mill_config& c, const std::function<void(double, double)>& on_settle = {},
+                            bool settle_first = true) {
+  c.validate();
+  const mill_derived d = derive(c);
+  const double radius = 0.5 * c.drum.diameter;
+  rng g(derive_seed(c.seed, 1));
+
+  // 1. Placement on square lattices.
+  struct body_plan {
+    geometry::convex_polygon shape;
+    bool ball;
+  };
+  std::vector<body_plan> plan;
+  const auto slots = [&](double pitch) {
+    std::vector<geometry::vec2> out;
+    for (double y = -radius + 0.5 * pitch; y < radius - 0.5 * pitch; y += pitch)
+      for (double x = -radius + 0.5 * pitch; x < radius - 0.5 * pitch; x += pitch)
+        if (std::hypot(x, y) < radius - 0.5 * pitch) out.emplace_back(x, y);
+    return out;
+  };
+  std::vector<geometry::vec2> ball_centres;
+  if (d.balls > 0) {
+    const double pitch = c.balls.diameter * 1.05;
+    std::vector<geometry::vec2> s = slots(pitch);
+    if (static_cast<int>(s.size()) < d.balls)
+      throw input_error("balls.count", std::to_string(d.balls) + " balls of " +
+                                           cdbcm::detail::format_value(c.balls.diameter) +
+                                           " m do not fit in the drum: it holds " + std::to_string(s.size()) +
+                                           " on the placement lattice (short by " +
+                                           std::to_string(d.balls - static_cast<int>(s.size())) + ")");
+    // The lowest 2 N_b slots (or all), shuffled, so that the balls start mixed with the powder.
+    const std::size_t pool = std::min(s.size(), static_cast<std::size_t>(2 * d.balls));
+    for (std::size_t k = pool - 1; k > 0; --k) std::swap(s[k], s[g.below(k + 1)]);
+    for (int k = 0; k < d.balls; ++k) {
+      ball_centres.push_back(s[k]);
+      plan.push_back(
+          {geometry::regular_polygon(c.balls.sides, c.balls.diameter, g.uniform(0, 1), s[k]), true});
+    }
+  }
+  const double pitch = c.powder.d_max * 1.08;
+  const std::vector<geometry::vec2> s = slots(pitch);
+  double placed_area = 0;
+  std::size_t slot = 0, free_slots = 0;
+  for (const auto& p : s) {
+    bool blocked = false;
+    for (const auto& b : ball_centres)
+      if ((p - b).norm() < 0.5 * (c.balls.diameter + pitch) * 1.02) blocked = true;
+    free_slots += !blocked;
+  }
+  while (placed_area < c.powder.area) {
+    while (slot < s.size()) {
+      bool blocked = false;
+      for (const auto& b : ball_centres)
+        if ((s[slot] - b).norm() < 0.5 * (c.balls.diameter + pitch) * 1.02) blocked = true;
+      if (!blocked) break;
+      ++slot;
+    }
+    if (slot >= s.size()) {
+      const double missing = c.powder.area - placed_area;
+      throw input_error("powder.area", "the powder does not fit in the drum beside the balls: " +
+                                           std::to_string(free_slots) + " placement slots hold " +
+                                           cdbcm::detail::format_value(placed_area) + " m^2, short by " +
+                                           cdbcm::detail::format_value(missing) + " m^2");
+    }
+    const double size =
+        1.0 / (1.0 / c.powder.d_min - g.uniform() * (1.0 / c.powder.d_min - 1.0 / c.powder.d_max));
+    plan.push_back({geometry::regular_polygon(5, size, g.uniform(0, 2 * std::numbers::pi), s[slot]), false});
+    placed_area += plan.back().shape.area();
+    ++slot;
+  }
+
+  // 2. Settling of rigid bodies, drum at rest.
+  simulation_parameters sp = run_parameters(c);
+  sp.time_step = std::max(c.numerics.time_step, 1e-4);
+  sp.alert_distance = std::max(c.numerics.alert_distance, 0.1 * c.powder.d_min);
+  sp.verlet_skin = std::max(c.numerics.verlet_skin, 0.25 * c.powder.d_min);
+  sp.solver.max_iterations = std::min(c.numerics.max_iterations, 200);
+  laws::signorini_coulomb settle_law;
+  settle_law.mu = c.material.mu;
+  settle_law.wall_mu = c.drum.wall_mu;
+  simulation<default_config> settle(sp, settle_law);
+  settle.add_drum(body::drum_wall{{0, 0}, radius, 0, 0});
+  for (const auto& b : plan) settle.add_body(b.shape, b.ball ? c.balls.density : c.powder.density);
+  const double potential0 = settle.potential_energy();
+  build_report rep;
+  while (settle_first && settle.time() < c.output.settle_max_time) {
+    settle.step();
+    ++rep.settle_steps;
+    const double released = potential0 - settle.potential_energy();
+    rep.settle_kinetic_ratio = released > 0 ? settle.kinetic_energy() / released : 1.0;
+    if (on_settle && rep.settle_steps % 100 == 0) on_settle(settle.time(), rep.settle_kinetic_ratio);
+    // At least 0.05 s, so that the bodies have fallen onto each other before the test.
+    if (settle.time() > 0.05 && rep.settle_kinetic_ratio < settle_kinetic_threshold) {
+      rep.settled = true;
+      break;
+    }
+  }
+  rep.settle_time = settle.time();
+
+  // 3. Tessellate in place and start the drum.
+  restitution::weighted_mean restitution;
+  restitution.e_n = c.material.e_n;
+  restitution.e_t = c.material.e_t;
+  mill_sample<C> out{simulation<C>(run_parameters(c), run_law(c), restitution), {}, {}, {}};
+  out.sim.add_drum(body::drum_wall{{0, 0}, radius, d.omega, 0});
+  const tessellation::voronoi generator{c.material.d_cell, c.material.alpha};
+  const auto& bodies = settle.bodies();
+  for (body::body_index b = 0; b < bodies.size(); ++b) {
+    const geometry::convex_polygon outline = bodies.world_polygon(b);
+    if (plan[b].ball) {
+      out.balls.push_back(out.sim.add_body(outline, c.balls.density, bodies.velocity(b), bodies.omega(b)));
+      rep.ball_area += outline.area();
+    } else {
+      out.particles.add_particle(out.sim, outline, c.powder.density, generator, derive_seed(c.seed, 1000 + b),
+                                 bodies.velocity(b), bodies.omega(b));
+      rep.powder_area += outline.area();
+    }
+  }
+  rep.particles = static_cast<std::uint32_t>(out.particles.parent_count());
+  rep.balls = static_cast<std::uint32_t>(out.balls.size());
+  rep.cells = static_cast<std::uint32_t>(out.sim.bodies().size() - out.balls.size());
+  rep.bonds = static_cast<std::uint32_t>(out.sim.bond_count());
+  const bcm::sample_measures m0 = out.particles.measure(out.sim);
+  rep.d0_number_mean = m0.number_mean_size;
+  rep.d0_area_weighted = m0.area_weighted_mean_size;
+  rep.s0 = m0.specific_surface;
+  out.report = rep;
+  return out;
+}
+
+}  // namespace cdbcm::mill

@@ -1,0 +1,86 @@
+// The ball-mill sample builder: what it places matches the config, the sample settles, the
+// pentagons become bonded cells, and impossible inputs are refused before any work.
+#include "cdbcm/mill/sample_builder.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+using namespace cdbcm;
+
+namespace {
+// A 4 cm drum at the paper's Froude number with about 20 pentagons and two 8 mm balls.
+mill::mill_config small_mill() {
+  mill::mill_config c = mill::preset("demo");
+  c.drum.diameter = 0.04;
+  c.powder.area = 20 * 3.566e-6;
+  c.balls.diameter = 0.008;
+  c.balls.count = 2;
+  c.output.settle_max_time = 0.3;
+  c.numerics.time_step = 5e-5;
+  return c;
+}
+}  // namespace
+
+TEST_CASE("the builder places what the config asks for and tessellates it into bonded cells") {
+  const mill::mill_config c = small_mill();
+  const auto s = mill::build_sample(c);
+  const auto& r = s.report;
+  CHECK(r.balls == 2);
+  CHECK(s.balls.size() == 2);
+  // Pentagons are added until V_p is reached: at most one largest pentagon too many.
+  const double largest = mill::regular_polygon_area(5, c.powder.d_max);
+  CHECK(r.powder_area >= c.powder.area);
+  CHECK(r.powder_area < c.powder.area + largest);
+  CHECK(r.ball_area ==
+        doctest::Approx(2 * mill::regular_polygon_area(c.balls.sides, c.balls.diameter)).epsilon(1e-12));
+  // About V_p / d_cell^2 cells (physics.md 5.1), and about two interfaces per cell.
+  const double expected_cells = r.powder_area / (c.material.d_cell * c.material.d_cell);
+  CHECK(std::abs(r.cells - expected_cells) < 0.15 * expected_cells);
+  CHECK(r.bonds > r.cells);
+  CHECK(r.bonds < 3 * r.cells);
+  // The powder area of the cells is the pentagons' (tessellation conserves it).
+  CHECK(s.particles.measure(s.sim).powder_area == doctest::Approx(r.powder_area).epsilon(1e-12));
+  // Settled before the drum starts; the run starts at t = 0 with the drum turning.
+  CHECK(r.settled);
+  CHECK(r.settle_kinetic_ratio < mill::settle_kinetic_threshold);
+  CHECK(s.sim.time() == 0.0);
+  CHECK(s.sim.drums()[0].omega == doctest::Approx(mill::derive(c).omega));
+  // Everything inside the drum (to within the settling's contact tolerance, a few micrometres).
+  double outermost = 0;
+  for (body::body_index b = 0; b < s.sim.bodies().size(); ++b)
+    for (const auto& v : s.sim.bodies().world_polygon(b)) outermost = std::max(outermost, v.norm());
+  CHECK(outermost < 0.5 * c.drum.diameter + 1e-5);
+  // <d0> of the sample lies in the size range.
+  CHECK(r.d0_number_mean > c.powder.d_min);
+  CHECK(r.d0_number_mean < c.powder.d_max);
+}
+
+TEST_CASE("the same seed builds the same sample; another seed another") {
+  mill::mill_config c = small_mill();
+  c.output.settle_max_time = 0.06;
+  const auto a = mill::build_sample(c, {}, false), b = mill::build_sample(c, {}, false);
+  REQUIRE(a.sim.bodies().size() == b.sim.bodies().size());
+  bool same = true;
+  for (body::body_index k = 0; k < a.sim.bodies().size(); ++k)
+    same = same && a.sim.bodies().position(k) == b.sim.bodies().position(k);
+  CHECK(same);
+  c.seed = 99;
+  const auto other = mill::build_sample(c, {}, false);
+  CHECK(other.report.powder_area != a.report.powder_area);
+}
+
+TEST_CASE("balls or powder that cannot fit are refused with the quantity and the shortfall") {
+  mill::mill_config c = small_mill();
+  c.balls.count = 12;  // 12 balls of 8 mm: too many for the placement lattice of a 4 cm drum
+  CHECK_THROWS_WITH_AS(mill::build_sample(c), doctest::Contains("balls"), input_error);
+  c = small_mill();
+  c.powder.area = 0.45 * std::numbers::pi * 0.02 * 0.02;  // passes the filling check, not the lattice
+  try {
+    (void)mill::build_sample(c);
+    FAIL("expected an input_error");
+  } catch (const input_error& e) {
+    CHECK(std::string(e.what()).find("powder.area") != std::string::npos);
+    CHECK(std::string(e.what()).find("short by") != std::string::npos);
+  }
+}
