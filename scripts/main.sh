@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# Installs dependencies, builds cdbcm in Release and runs the main job: for now the cascading
-# flow of 500 unbreakable pentagons in the paper's drum (2 revolutions, wall friction 0.8), with a progress bar,
-# then draws its figures into out/03_drum_flow/.
+# Installs dependencies, builds cdbcm in Release and runs the main job: the ball mill on its small
+# default case (preset `demo`: about 50 breakable pentagons and four 10 mm balls in a 5 cm drum at
+# the paper's Froude number, 2 revolutions) with a progress bar, then draws its figures into
+# mill_runs/demo/. Extra arguments go to cdbcm-mill (for example --set drum.revolutions=4).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build/release -j "$(nproc)" --target example_03_drum_flow
-build/release/examples/03_drum_flow --particles 500 --wall-mu 0.8 --revolutions 2 --output-dir out/03_drum_flow "$@"
-/usr/bin/python3 tools/plot_drum_flow.py out/03_drum_flow
+cmake --build build/release -j "$(nproc)" --target cdbcm-mill
+build/release/apps/cdbcm-mill --preset demo --output-dir mill_runs/demo "$@"
+/usr/bin/python3 tools/plot_mill.py mill_runs/demo
