@@ -181,3 +181,25 @@ add_test(NAME compile_fail/config_ok
                  -P "${cdbcm_ct_driver}")
 set_tests_properties(compile_fail/config_ok PROPERTIES LABELS compile_fail)
 # ---- end of compile-time guarantees block ----------------------------------------------------
+
+# tools/mill_sweep.py: two tiny cases run as parallel processes, and a Slurm script generated.
+if(CDBCM_BUILD_APPS AND CDBCM_PYTHON3)
+  add_test(NAME mill_sweep/two_cases_in_parallel
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/mill_sweep.py" --program $<TARGET_FILE:cdbcm-mill>
+                   --jobs 2 --output-root "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_runs" --set drum.revolutions=0.003
+                   --set output.samples=3 --set output.vtk_interval=0
+                   "${PROJECT_SOURCE_DIR}/studies/reduced/demo_ball_number_1.json"
+                   "${PROJECT_SOURCE_DIR}/studies/reduced/demo_ball_number_2.json")
+  set_tests_properties(mill_sweep/two_cases_in_parallel PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "done +demo_ball_number_1.*done +demo_ball_number_2|done +demo_ball_number_2.*done +demo_ball_number_1")
+  add_test(NAME mill_sweep/slurm_script
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/mill_sweep.py" --program $<TARGET_FILE:cdbcm-mill>
+                   --output-root "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_slurm"
+                   --slurm "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep.sbatch" ball_number)
+  set_tests_properties(mill_sweep/slurm_script PROPERTIES LABELS mill PASS_REGULAR_EXPRESSION "runs 5 array tasks")
+  add_test(NAME mill_sweep/unknown_case_rejected
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/mill_sweep.py" --program $<TARGET_FILE:cdbcm-mill>
+                   ball_number_7)
+  set_tests_properties(mill_sweep/unknown_case_rejected PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "unknown case.s. ball_number_7")
+endif()
