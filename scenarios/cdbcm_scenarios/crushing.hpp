@@ -79,17 +79,8 @@ struct crushing_config : default_config {
   using contact_law = laws::bonded_cell<>;
 };
 
-/// Runs the test. `on_step`, if given, receives every sample (for progress output).
-inline crushing_result run_crushing(const crushing_spec& spec,
-                                    const std::function<void(const crushing_sample&)>& on_step = {}) {
-  simulation_parameters p;
-  p.time_step = spec.time_step;
-  p.gravity = {0, 0};
-  p.alert_distance = 0.02 * spec.d_cell;
-  p.verlet_skin = 0.05 * spec.d_cell;
-  p.seed = spec.seed;
-  p.solver.tolerance = spec.tolerance;
-  p.solver.max_iterations = spec.max_iterations;
+/// The default law of the test from the spec: bonded_cell with the spec's thresholds and friction.
+inline laws::bonded_cell<> crushing_law(const crushing_spec& spec) {
   laws::bonded_cell<> law;
   law.c_n = spec.c_n;
   law.beta = spec.beta;
@@ -98,7 +89,34 @@ inline crushing_result run_crushing(const crushing_spec& spec,
   law.envelope = spec.envelope;
   law.friction.mu = spec.mu;
   law.friction.wall_mu = spec.platen_mu;
-  simulation<crushing_config> sim(p, law);
+  return law;
+}
+
+/// Runs the test with the simulator `Config` (its contact law must model laws::BondingLaw) and
+/// the law object `law`; the spec's law fields are not used then. `on_step`, if given, receives
+/// every sample (for progress output).
+template <SimulatorConfig Config>
+crushing_result run_crushing_with(const crushing_spec& spec, const typename Config::contact_law& law,
+                                  const std::function<void(const crushing_sample&)>& on_step = {});
+
+/// Runs the test with the default law built from the spec.
+inline crushing_result run_crushing(const crushing_spec& spec,
+                                    const std::function<void(const crushing_sample&)>& on_step = {}) {
+  return run_crushing_with<crushing_config>(spec, crushing_law(spec), on_step);
+}
+
+template <SimulatorConfig Config>
+crushing_result run_crushing_with(const crushing_spec& spec, const typename Config::contact_law& law,
+                                  const std::function<void(const crushing_sample&)>& on_step) {
+  simulation_parameters p;
+  p.time_step = spec.time_step;
+  p.gravity = {0, 0};
+  p.alert_distance = 0.02 * spec.d_cell;
+  p.verlet_skin = 0.05 * spec.d_cell;
+  p.seed = spec.seed;
+  p.solver.tolerance = spec.tolerance;
+  p.solver.max_iterations = spec.max_iterations;
+  simulation<Config> sim(p, law);
 
   // A flat side down: the vertex opposite sits on top for odd n.
   const double apex = std::numbers::pi / 2;
