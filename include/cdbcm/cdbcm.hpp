@@ -25,6 +25,7 @@
 #include "cdbcm/geometry/regular_polygon.hpp"
 #include "cdbcm/geometry/vec.hpp"
 #include "cdbcm/io/atomic_file.hpp"
+#include "cdbcm/io/checkpoint.hpp"
 #include "cdbcm/io/fc2d_reader.hpp"
 #include "cdbcm/io/progress_bar.hpp"
 #include "cdbcm/io/vtk_writer.hpp"

@@ -276,6 +276,64 @@ class simulation {
     return e;
   }
 
+  // --- restart checkpoints (io/checkpoint.hpp) -------------------------------------------------
+  /// Saves or restores the complete dynamic state: time, step, bodies, walls, the Verlet list,
+  /// the warm-start impulses, the manifold cache, bonds and bond points, excluded pairs, events,
+  /// and the last step's contacts and work arrays (what the accessors report and what the next
+  /// step reuses), so that a restored simulation continues bitwise like the original. The
+  /// configuration (parameters, law, restitution, sweep) is not saved: construct the simulation
+  /// with the run's own, then load. The numbers of the parameters are stored and checked: a
+  /// checkpoint of a run with another time step, theta, gravity, alert distance, skin, seed or
+  /// solver settings is refused.
+  template <class Archive>
+  void serialize(Archive& ar) {
+    const solver::solver_parameters& sp = params_.solver;
+    const double tag[12] = {params_.time_step,
+                            params_.theta,
+                            params_.gravity.x(),
+                            params_.gravity.y(),
+                            params_.alert_distance,
+                            params_.verlet_skin,
+                            static_cast<double>(params_.seed),
+                            sp.tolerance,
+                            sp.max_factor,
+                            static_cast<double>(sp.max_iterations),
+                            static_cast<double>(sp.min_iterations) + 1e-3 * sp.check_every,
+                            sp.relaxation};
+    if constexpr (Archive::loading)
+      ar.expect(tag, "simulation parameters (time step, theta, gravity, alert distance, skin, seed, solver)");
+    else
+      ar.io(tag);
+    ar.io(time_);
+    ar.io(step_);
+    ar.io(bodies_);
+    ar.io(drums_);
+    ar.io(planes_);
+    ar.io(velocity_minus_);
+    ar.io(q_mid_);
+    ar.io(phi_mid_);
+    ar.io(neighbours_);
+    ar.io(rows_);
+    ar.io(infos_);
+    ar.io(states_);
+    ar.io(status_);
+    ar.io(active_);
+    ar.io(work_.order);
+    ar.io(work_.settled);
+    ar.io(impulses_);
+    ar.io(manifold_cache_);
+    ar.io(bonds_);
+    ar.io(bond_points_);
+    ar.io(excluded_partners_);
+    ar.io(events_);
+    ar.io(just_broke_);
+    ar.io(point_work_);
+    ar.io(bond_offset_t_);
+    ar.io(impulse_floor_);
+    ar.io(velocity_floor_);
+    if constexpr (requires { sweep_.serialize(ar); }) sweep_.serialize(ar);
+  }
+
   // --- time stepping -------------------------------------------------------------------------
   step_report step() {
     const double h = params_.time_step, theta = params_.theta;

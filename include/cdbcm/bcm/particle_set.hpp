@@ -283,6 +283,19 @@ class particle_set {
     return m;
   }
 
+  /// Every member that outlives a call, for restart checkpoints (io/checkpoint.hpp); the scratch
+  /// arrays are rebuilt by each use.
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.io(parents_);
+    ar.io(cell_parent_);
+    ar.io(cell_perimeter_);
+    ar.io(fragment_root_);
+    ar.io(vertex_pairs_);
+    ar.io(vertex_pair_offset_);
+    ar.io(processed_events_);
+  }
+
  private:
   struct vertex_pair {
     body::body_index a, b;

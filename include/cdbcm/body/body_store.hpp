@@ -149,6 +149,25 @@ class body_store {
   std::span<const double> angles() const { return angle_; }
   std::span<const double> bounding_radii() const { return bounding_radius_; }
 
+  /// Every array, for restart checkpoints (io/checkpoint.hpp).
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.io(position_);
+    ar.io(angle_);
+    ar.io(velocity_);
+    ar.io(mass_);
+    ar.io(inertia_);
+    ar.io(area_);
+    ar.io(density_);
+    ar.io(bounding_radius_);
+    ar.io(kind_);
+    ar.io(vertex_offset_);
+    ar.io(vertex_count_);
+    ar.io(local_vertices_);
+    ar.io(world_vertices_);
+    ar.io(world_normals_);
+  }
+
  private:
   std::vector<geometry::vec2> position_;
   std::vector<double> angle_;

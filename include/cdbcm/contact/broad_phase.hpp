@@ -92,6 +92,23 @@ class broad_phase {
   /// Candidate pairs whose distance was tested in the last call (a measure of the work done).
   std::size_t tests() const { return tests_; }
 
+  /// The last result and what its getters report, for restart checkpoints (io/checkpoint.hpp).
+  /// The grid arrays are scratch rebuilt by every find_pairs(); the settings and the pair filter
+  /// are configuration, not saved.
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.io(pairs_);
+    ar.io(small_);
+    ar.io(large_);
+    ar.io(small_radius_);
+    ar.io(cell_);
+    ar.io(origin_);
+    ar.io(nx_);
+    ar.io(ny_);
+    ar.io(distance_);
+    ar.io(tests_);
+  }
+
  private:
   void validate_settings() const {
     require_positive("large_radius_factor", settings_.large_radius_factor);
@@ -375,6 +392,22 @@ class verlet_list {
   double alert_distance() const { return alert_; }
   double skin() const { return skin_; }
   const broad_phase& grid() const { return broad_; }
+
+  /// Everything that decides later rebuilds and the pair order, for restart checkpoints
+  /// (io/checkpoint.hpp).
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.io(broad_);
+    ar.io(alert_);
+    ar.io(skin_);
+    ar.io(reference_centres_);
+    ar.io(reference_radii_);
+    ar.io(must_rebuild_);
+    ar.io(rebuilt_);
+    ar.io(max_updates_);
+    ar.io(updates_since_rebuild_);
+    ar.io(rebuilds_);
+  }
 
  private:
   void set_distances(double alert_distance, double skin) {

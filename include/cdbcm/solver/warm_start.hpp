@@ -60,6 +60,15 @@ class contact_table {
 
   std::size_t size() const { return size_; }
 
+  /// Slots (layout included) and counters, for restart checkpoints (io/checkpoint.hpp): a
+  /// restored table answers every lookup and grows exactly as the original.
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.io(slots_);
+    ar.io(mask_);
+    ar.io(size_);
+  }
+
  private:
   struct slot {
     contact_key key;
