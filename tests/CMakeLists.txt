@@ -72,6 +72,21 @@ if(CDBCM_BUILD_APPS)
              COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/check_mill_run.py" "${CDBCM_MILL_RUN}" 0.02 10)
     set_tests_properties(mill/short_run_outputs PROPERTIES FIXTURES_REQUIRED mill_short_run LABELS mill)
   endif()
+  # Checkpoints and --resume (docs/mill.md): a run stopped, crashed or killed in each way and
+  # resumed must end byte-identical to the uninterrupted run A (tools/check_resume.py).
+  if(CDBCM_PYTHON3)
+    set(CDBCM_RESUME_DIR "${CMAKE_CURRENT_BINARY_DIR}/mill_resume")
+    add_test(NAME mill/resume_reference
+             COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/check_resume.py" $<TARGET_FILE:cdbcm-mill>
+                     "${CDBCM_RESUME_DIR}" reference)
+    set_tests_properties(mill/resume_reference PROPERTIES FIXTURES_SETUP mill_resume_reference LABELS mill)
+    foreach(scenario IN ITEMS stop sigint crash crash_in_write kill9 mismatch)
+      add_test(NAME mill/resume_${scenario}
+               COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/check_resume.py" $<TARGET_FILE:cdbcm-mill>
+                       "${CDBCM_RESUME_DIR}" ${scenario})
+      set_tests_properties(mill/resume_${scenario} PROPERTIES FIXTURES_REQUIRED mill_resume_reference LABELS mill)
+    endforeach()
+  endif()
   add_test(NAME mill/build_only_report COMMAND cdbcm-mill --preset ball_number_25 --build-only)
   set_tests_properties(mill/build_only_report PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "\"table2_U\": 3\\.[01][0-9]*,")

@@ -6,12 +6,15 @@
 //   breakage_events.csv  every bonded point that broke: time, revolution, drum-frame position
 //   frames/*.vtp, run.pvd   ParaView snapshots (cells with damage and fragment ids, contacts)
 //   summary.json         the end state and the wall time
+//   checkpoint.bin       restart state every output.checkpoint_interval and on Ctrl-C (--resume)
 // Usage: cdbcm-mill [--preset NAME] [--config FILE] [--set key=value]... [--output-dir DIR]
-//                   [--build-only] [--list-presets] [--help]
+//                   [--resume] [--build-only] [--list-presets] [--help]
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,6 +24,7 @@
 #include <vector>
 
 #include "cdbcm/io/atomic_file.hpp"
+#include "cdbcm/io/checkpoint.hpp"
 #include "cdbcm/io/progress_bar.hpp"
 #include "cdbcm/io/vtk_writer.hpp"
 #include "cdbcm/mill/mill_config.hpp"
@@ -39,12 +43,16 @@ extern "C" void on_interrupt(int) {
 
 constexpr const char* usage =
     "usage: cdbcm-mill [--preset NAME] [--config FILE] [--set key=value]... [--output-dir DIR]\n"
-    "                  [--build-only] [--list-presets] [--help]\n"
+    "                  [--resume] [--build-only] [--list-presets] [--help]\n"
     "  --preset NAME   start from a preset (default: demo); see --list-presets\n"
     "  --config FILE   JSON config read on top of the preset (docs/mill.md)\n"
     "  --set k=v       override one key, e.g. --set drum.revolutions=1 --set seed=7\n"
     "  --output-dir D  run folder (default: mill_runs/<preset>)\n"
-    "  --build-only    build the sample without settling, print the builder report as JSON, exit\n";
+    "  --resume        continue the run in --output-dir from its checkpoint.bin (same options)\n"
+    "  --build-only    build the sample without settling, print the builder report as JSON, exit\n"
+    "  --stop-after-steps N        stop as Ctrl-C does after step N (checkpoint, exit 130)\n"
+    "  --crash-after-steps N       test aid: die (exit 137) after step N without writing anything\n"
+    "  --crash-during-checkpoint K test aid: die (exit 137) half-way through checkpoint K (1-based)\n";
 
 // Contact classes of the energy budget.
 enum contact_class { ball_ball, ball_powder, powder_powder, wall_ball, wall_powder, bond, class_count };
@@ -56,7 +64,22 @@ struct options {
   std::vector<std::string> configs, overrides;
   fs::path output_dir;
   bool build_only = false;
+  bool resume = false;
+  std::uint64_t stop_after_steps = 0, crash_after_steps = 0, crash_during_checkpoint = 0;
 };
+
+std::uint64_t count_value(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  unsigned long long v = 0;
+  try {
+    v = std::stoull(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || text[0] == '-' || v == 0)
+    throw input_error(option, "needs a positive whole number, got '" + text + "'");
+  return v;
+}
 
 options parse(int argc, char** argv) {
   options o;
@@ -82,6 +105,14 @@ options parse(int argc, char** argv) {
       o.output_dir = value();
     } else if (a == "--build-only") {
       o.build_only = true;
+    } else if (a == "--resume") {
+      o.resume = true;
+    } else if (a == "--stop-after-steps") {
+      o.stop_after_steps = count_value(a, value());
+    } else if (a == "--crash-after-steps") {
+      o.crash_after_steps = count_value(a, value());
+    } else if (a == "--crash-during-checkpoint") {
+      o.crash_during_checkpoint = count_value(a, value());
     } else {
       throw input_error(a, "unknown option (see --help)");
     }
@@ -118,6 +149,73 @@ std::string number(double v) {
   return buf;
 }
 
+// The program's own state between steps, saved in the checkpoint beside the simulation's.
+struct run_state {
+  double dissipated[class_count] = {0, 0, 0, 0, 0, 0};
+  double drum_work = 0;
+  std::uint64_t broken_points = 0, unconverged = 0, iterations_sum = 0, steps_in_sample = 0;
+  int iterations_max = 0;
+  double residual = 0;
+  std::size_t events_written = 0;
+  bcm::sample_measures m0;
+  int sample_index = 0;
+  int frame_index = 0;
+  double next_frame = 0;
+  double next_checkpoint = 0;
+  step_report last;
+  // The .pvd collection so far (time, part, file), rebuilt on resume.
+  std::vector<double> pvd_times;
+  std::vector<unsigned> pvd_parts;
+  std::vector<std::vector<char>> pvd_files;
+  // Sizes of the CSV files when the checkpoint was written: resume truncates them back.
+  std::uint64_t series_bytes = 0, events_bytes = 0;
+
+  template <class Archive>
+  void serialize(Archive& ar) {
+    ar.io(dissipated);
+    ar.io(drum_work);
+    ar.io(broken_points);
+    ar.io(unconverged);
+    ar.io(iterations_sum);
+    ar.io(steps_in_sample);
+    ar.io(iterations_max);
+    ar.io(residual);
+    ar.io(events_written);
+    ar.io(m0);
+    ar.io(sample_index);
+    ar.io(frame_index);
+    ar.io(next_frame);
+    ar.io(next_checkpoint);
+    ar.io(last);
+    ar.io(pvd_times);
+    ar.io(pvd_parts);
+    ar.io(pvd_files);
+    ar.io(series_bytes);
+    ar.io(events_bytes);
+  }
+};
+
+constexpr const char* checkpoint_tag = "cdbcm-mill checkpoint";
+
+// Leftovers of a checkpoint write that was killed half-way (write_file_atomically's temporaries).
+void remove_stale_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.path().filename().string().rfind("checkpoint.bin.tmp.", 0) == 0) fs::remove(entry.path(), ec);
+}
+
+// Cuts `file` back to `size` bytes (what it held at the checkpoint).
+void truncate_to(const fs::path& file, std::uint64_t size) {
+  if (!fs::exists(file))
+    throw input_error("--resume", "'" + file.string() + "' is missing: the run folder is incomplete");
+  const std::uint64_t now = fs::file_size(file);
+  if (now < size)
+    throw input_error("--resume", "'" + file.string() + "' holds " + std::to_string(now) +
+                                      " bytes, fewer than the " + std::to_string(size) +
+                                      " it had at the checkpoint: it was changed, cannot resume");
+  fs::resize_file(file, size);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -136,70 +234,164 @@ int main(int argc, char** argv) {
     }
 
     fs::create_directories(opt.output_dir / "frames");
-    std::fprintf(stderr, "cdbcm-mill %s: preset %s, %d balls of %.0f mm, powder %.3g m^2, %.3g revolutions\n",
-                 std::string(version_string).c_str(), opt.preset.c_str(), derived.balls,
-                 1e3 * config.balls.diameter, config.powder.area, config.drum.revolutions);
+    const fs::path checkpoint_path = opt.output_dir / "checkpoint.bin";
+    const fs::path series_path = opt.output_dir / "timeseries.csv";
+    const fs::path events_path = opt.output_dir / "breakage_events.csv";
+    // The checkpoint belongs to this config: its JSON text is the fingerprint load checks.
+    const std::string fingerprint = mill_app::to_json(config).dump();
+    remove_stale_temporaries(opt.output_dir);
+    if (opt.resume) {
+      if (!fs::exists(checkpoint_path))
+        throw input_error("--resume", "no checkpoint in '" + opt.output_dir.string() +
+                                          "' (none written yet: start the run again without --resume)");
+      std::ifstream manifest_file(opt.output_dir / "manifest.json");
+      if (manifest_file) {
+        const nlohmann::json old = nlohmann::json::parse(manifest_file, nullptr, false);
+        if (old.is_discarded() || !old.contains("config") || old["config"] != mill_app::to_json(config))
+          throw input_error("--resume",
+                            "the run in '" + opt.output_dir.string() +
+                                "' was made with another config (manifest.json differs from "
+                                "these options): resume with the same --preset, --config and --set");
+      }
+    } else {
+      // A fresh run: an old checkpoint here would describe other files.
+      fs::remove(checkpoint_path);
+    }
+    std::fprintf(
+        stderr, "cdbcm-mill %s: preset %s, %d balls of %.0f mm, powder %.3g m^2, %.3g revolutions%s\n",
+        std::string(version_string).c_str(), opt.preset.c_str(), derived.balls, 1e3 * config.balls.diameter,
+        config.powder.area, config.drum.revolutions, opt.resume ? " (resuming)" : "");
     io::progress_bar settle_bar;
-    auto sample = mill::build_sample(config, [&](double t, double ratio) {
-      settle_bar.update(t / config.output.settle_max_time,
-                        "settling: t " + number(t) + " s, E_kin/E_released " + number(ratio));
-    });
-    settle_bar.finish("settled in " + number(sample.report.settle_time) + " s (" +
-                      (sample.report.settled ? "at rest" : "time limit reached") + ")");
+    // On resume the sample is built without settling: the checkpoint replaces all its state
+    // (bodies, bonds, particle set, balls).
+    auto sample = opt.resume ? mill::build_sample(config, {}, false)
+                             : mill::build_sample(config, [&](double t, double ratio) {
+                                 settle_bar.update(
+                                     t / config.output.settle_max_time,
+                                     "settling: t " + number(t) + " s, E_kin/E_released " + number(ratio));
+                               });
+    if (!opt.resume)
+      settle_bar.finish("settled in " + number(sample.report.settle_time) + " s (" +
+                        (sample.report.settled ? "at rest" : "time limit reached") + ")");
     auto& sim = sample.sim;
     auto& particles = sample.particles;
     const mill::build_report& rep = sample.report;
-    std::fprintf(
-        stderr,
-        "sample: %u particles, %u cells, %u bonds, %u balls; <d0> = %.3f mm (area-weighted %.3f mm)\n",
-        rep.particles, rep.cells, rep.bonds, rep.balls, 1e3 * rep.d0_number_mean, 1e3 * rep.d0_area_weighted);
+    run_state st;
+    if (opt.resume) {
+      io::checkpoint_reader in(checkpoint_path, fingerprint);
+      std::string tag;
+      in.io(tag);
+      if (tag != checkpoint_tag) in.fail("was not written by cdbcm-mill");
+      in.io(sim);
+      in.io(particles);
+      in.io(sample.balls);
+      in.io(st);
+      in.finish();
+      std::fprintf(stderr, "resuming at t = %s s (step %llu) from %s\n", number(sim.time()).c_str(),
+                   static_cast<unsigned long long>(sim.step_count()), checkpoint_path.string().c_str());
+    } else {
+      std::fprintf(
+          stderr,
+          "sample: %u particles, %u cells, %u bonds, %u balls; <d0> = %.3f mm (area-weighted %.3f mm)\n",
+          rep.particles, rep.cells, rep.bonds, rep.balls, 1e3 * rep.d0_number_mean,
+          1e3 * rep.d0_area_weighted);
 
-    nlohmann::json manifest;
-    manifest["program"] = "cdbcm-mill";
-    manifest["version"] = std::string(version_string);
-    manifest["preset"] = opt.preset;
-    manifest["config"] = mill_app::to_json(config);
-    manifest["builder_report"] = report_json(derived, rep);
-    manifest["policies"] = {{"contact_law", std::string(mill::mill_simulation_config::contact_law::name)},
-                            {"restitution", std::string(mill::mill_simulation_config::restitution::name)},
-                            {"sweep_order", std::string(mill::mill_simulation_config::sweep_order::name)},
-                            {"tessellation", std::string(tessellation::voronoi::name)}};
-    manifest["build"] = {{"compiler", __VERSION__},
+      nlohmann::json manifest;
+      manifest["program"] = "cdbcm-mill";
+      manifest["version"] = std::string(version_string);
+      manifest["preset"] = opt.preset;
+      manifest["config"] = mill_app::to_json(config);
+      manifest["builder_report"] = report_json(derived, rep);
+      manifest["policies"] = {{"contact_law", std::string(mill::mill_simulation_config::contact_law::name)},
+                              {"restitution", std::string(mill::mill_simulation_config::restitution::name)},
+                              {"sweep_order", std::string(mill::mill_simulation_config::sweep_order::name)},
+                              {"tessellation", std::string(tessellation::voronoi::name)}};
+      manifest["build"] = {{"compiler", __VERSION__},
 #ifdef NDEBUG
-                         {"assertions", false},
+                           {"assertions", false},
 #else
-                         {"assertions", true},
+                           {"assertions", true},
 #endif
-                         {"fp_contract", "off"}};
-    io::write_file_atomically(opt.output_dir / "manifest.json", manifest.dump(2) + "\n");
+                           {"fp_contract", "off"}};
+      io::write_file_atomically(opt.output_dir / "manifest.json", manifest.dump(2) + "\n");
+    }
 
     std::vector<std::uint8_t> is_ball(sim.bodies().size(), 0);
     for (const auto b : sample.balls) is_ball[b] = 1;
 
-    std::ofstream series(opt.output_dir / "timeseries.csv");
-    series
-        << "time,revolutions,mean_size_ratio,mean_size_ratio_area_weighted,specific_surface_ratio,fragments,"
-           "broken_bonds,broken_points,mean_damage,kinetic_energy";
-    for (const char* n : class_names) series << ",dissipated_" << n;
-    series << ",drum_work,iterations_mean,iterations_max,unconverged_steps,residual,contacts\n";
-    std::ofstream events_csv(opt.output_dir / "breakage_events.csv");
-    events_csv << "time,revolution,x_drum,y_drum,parent,cell_i,cell_j,mode\n";
+    if (opt.resume) {
+      // Rows written after the checkpoint (or half written by a kill) go away.
+      truncate_to(series_path, st.series_bytes);
+      truncate_to(events_path, st.events_bytes);
+    }
+    std::ofstream series(series_path, opt.resume ? std::ios::app : std::ios::trunc | std::ios::out);
+    std::ofstream events_csv(events_path, opt.resume ? std::ios::app : std::ios::trunc | std::ios::out);
+    if (!series || !events_csv)
+      throw std::runtime_error("cannot open the CSV files in " + opt.output_dir.string());
+    if (!opt.resume) {
+      series << "time,revolutions,mean_size_ratio,mean_size_ratio_area_weighted,specific_surface_ratio,"
+                "fragments,"
+                "broken_bonds,broken_points,mean_damage,kinetic_energy";
+      for (const char* n : class_names) series << ",dissipated_" << n;
+      series << ",drum_work,iterations_mean,iterations_max,unconverged_steps,residual,contacts\n";
+      events_csv << "time,revolution,x_drum,y_drum,parent,cell_i,cell_j,mode\n";
+    }
 
     const double h = config.numerics.time_step;
     const double duration = derived.duration;
     const auto total_steps = static_cast<std::uint64_t>(std::llround(duration / h));
     const double omega = derived.omega;
-    double dissipated[class_count] = {0, 0, 0, 0, 0, 0};
-    double drum_work = 0;
-    std::uint64_t broken_points = 0, unconverged = 0, iterations_sum = 0, steps_in_sample = 0;
-    int iterations_max = 0;
-    double residual = 0;
-    std::size_t events_written = 0;
-    const bcm::sample_measures m0 = particles.measure(sim);
-    int sample_index = 0;
-    int frame_index = 0;
-    double next_frame = 0;
+    if (!opt.resume) {
+      st.m0 = particles.measure(sim);
+      st.next_checkpoint = config.output.checkpoint_interval;
+    }
+    auto& dissipated = st.dissipated;
+    auto& drum_work = st.drum_work;
+    auto& broken_points = st.broken_points;
+    auto& unconverged = st.unconverged;
+    auto& iterations_sum = st.iterations_sum;
+    auto& steps_in_sample = st.steps_in_sample;
+    auto& iterations_max = st.iterations_max;
+    auto& residual = st.residual;
+    auto& events_written = st.events_written;
+    const bcm::sample_measures& m0 = st.m0;
+    auto& sample_index = st.sample_index;
+    auto& frame_index = st.frame_index;
+    auto& next_frame = st.next_frame;
     io::pvd_series pvd(opt.output_dir / "run.pvd");
+    for (std::size_t k = 0; k < st.pvd_times.size(); ++k)
+      pvd.add(st.pvd_times[k], std::string(st.pvd_files[k].begin(), st.pvd_files[k].end()), st.pvd_parts[k]);
+    const auto add_to_pvd = [&](double time, const char* file, unsigned part) {
+      pvd.add(time, file, part);
+      st.pvd_times.push_back(time);
+      st.pvd_parts.push_back(part);
+      st.pvd_files.emplace_back(file, file + std::strlen(file));
+    };
+
+    std::uint64_t checkpoints_started = 0;
+    auto write_checkpoint = [&]() {
+      series.flush();
+      events_csv.flush();
+      if (!series || !events_csv)
+        throw std::runtime_error("cannot write the CSV files in " + opt.output_dir.string());
+      st.series_bytes = fs::file_size(series_path);
+      st.events_bytes = fs::file_size(events_path);
+      io::checkpoint_writer out(fingerprint);
+      out.io(std::string(checkpoint_tag));
+      out.io(sim);
+      out.io(particles);
+      out.io(sample.balls);
+      out.io(st);
+      const bool crash = ++checkpoints_started == opt.crash_during_checkpoint;
+      io::write_file_atomically(checkpoint_path, [&](std::ostream& os) {
+        if (crash) {  // test aid: a kill in the middle of the write
+          out.write_partial(os, out.size() / 2);
+          os.flush();
+          std::_Exit(137);
+        }
+        out.finish(os);
+      });
+    };
 
     auto write_row = [&](const step_report* last) {
       const bcm::sample_measures m = particles.measure(sim);
@@ -261,23 +453,25 @@ int main(int argc, char** argv) {
       char name[64];
       std::snprintf(name, sizeof name, "frames/cells_%05d.vtp", frame_index);
       io::write_vtp(opt.output_dir / name, cells);
-      pvd.add(sim.time(), name, 0);
+      add_to_pvd(sim.time(), name, 0);
       std::snprintf(name, sizeof name, "frames/contacts_%05d.vtp", frame_index);
       io::write_vtp(opt.output_dir / name, lines);
-      pvd.add(sim.time(), name, 1);
+      add_to_pvd(sim.time(), name, 1);
       ++frame_index;
     };
 
     std::signal(SIGINT, on_interrupt);
     std::signal(SIGTERM, on_interrupt);
-    write_row(nullptr);
-    if (config.output.vtk_interval > 0) {
-      write_frame();
-      next_frame = config.output.vtk_interval;
+    if (!opt.resume) {
+      write_row(nullptr);
+      if (config.output.vtk_interval > 0) {
+        write_frame();
+        next_frame = config.output.vtk_interval;
+      }
     }
     io::progress_bar bar;
-    step_report r;
-    for (std::uint64_t s = 0; s < total_steps && !interrupted; ++s) {
+    step_report& r = st.last;
+    for (std::uint64_t s = sim.step_count(); s < total_steps && !interrupted; ++s) {
       r = sim.step();
       iterations_sum += static_cast<std::uint64_t>(r.solve.iterations);
       iterations_max = std::max(iterations_max, r.solve.iterations);
@@ -328,6 +522,12 @@ int main(int argc, char** argv) {
         write_frame();
         next_frame += config.output.vtk_interval;
       }
+      if (config.output.checkpoint_interval > 0 && t >= st.next_checkpoint - 0.5 * h) {
+        write_checkpoint();
+        st.next_checkpoint += config.output.checkpoint_interval;
+      }
+      if (s + 1 == opt.crash_after_steps) std::_Exit(137);    // test aid: as kill -9
+      if (s + 1 == opt.stop_after_steps) interrupted = true;  // as Ctrl-C
       const double rev = t * config.drum.rpm / 60;
       bar.update(
           double(s + 1) / double(total_steps),
@@ -336,6 +536,8 @@ int main(int argc, char** argv) {
               number(std::round(rev / std::max(bar.elapsed_seconds(), 1e-9) * 3600 * 10) / 10) + " rev/h");
     }
     bar.finish(interrupted ? "interrupted" : "done");
+    // The checkpoint holds the state before the partial row below, which resume removes.
+    if (interrupted) write_checkpoint();
     if (interrupted && steps_in_sample > 0) write_row(&r);
 
     const bcm::sample_measures m = particles.measure(sim);
