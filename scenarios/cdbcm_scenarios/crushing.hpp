@@ -96,8 +96,9 @@ inline laws::bonded_cell<> crushing_law(const crushing_spec& spec) {
 /// the law object `law`; the spec's law fields are not used then. `on_step`, if given, receives
 /// every sample (for progress output).
 template <SimulatorConfig Config>
-crushing_result run_crushing_with(const crushing_spec& spec, const typename Config::contact_law& law,
-                                  const std::function<void(const crushing_sample&)>& on_step = {});
+requires laws::BondingLaw<typename Config::contact_law> crushing_result
+run_crushing_with(const crushing_spec& spec, const typename Config::contact_law& law,
+                  const std::function<void(const crushing_sample&)>& on_step = {});
 
 /// Runs the test with the default law built from the spec.
 inline crushing_result run_crushing(const crushing_spec& spec,
@@ -106,8 +107,9 @@ inline crushing_result run_crushing(const crushing_spec& spec,
 }
 
 template <SimulatorConfig Config>
-crushing_result run_crushing_with(const crushing_spec& spec, const typename Config::contact_law& law,
-                                  const std::function<void(const crushing_sample&)>& on_step) {
+requires laws::BondingLaw<typename Config::contact_law> crushing_result
+run_crushing_with(const crushing_spec& spec, const typename Config::contact_law& law,
+                  const std::function<void(const crushing_sample&)>& on_step) {
   simulation_parameters p;
   p.time_step = spec.time_step;
   p.gravity = {0, 0};

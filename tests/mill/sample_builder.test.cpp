@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "cdbcm/solver/sweep/alternating.hpp"
+
 using namespace cdbcm;
 
 namespace {
@@ -83,4 +85,22 @@ TEST_CASE("balls or powder that cannot fit are refused with the quantity and the
     CHECK(std::string(e.what()).find("powder.area") != std::string::npos);
     CHECK(std::string(e.what()).find("short by") != std::string::npos);
   }
+}
+
+TEST_CASE("build_sample_with runs the mill with a law and restitution rule of the caller's choice") {
+  struct alternating_mill : mill::mill_simulation_config {
+    using sweep_order = solver::sweep::alternating;
+  };
+  mill::mill_config c = small_mill();
+  laws::bonded_cell<> law = mill::run_law(c);
+  law.c_n = 3.5e6;
+  restitution::weighted_mean rule;
+  rule.e_n = 0.25;
+  const auto s = mill::build_sample_with<alternating_mill>(c, law, rule, {}, false);
+  CHECK(s.sim.law().c_n == 3.5e6);
+  CHECK(s.sim.restitution().e_n == 0.25);
+  CHECK(s.report.bonds > 0);
+  law.c_n = -1;
+  CHECK_THROWS_WITH_AS(mill::build_sample_with<alternating_mill>(c, law, rule),
+                       doctest::Contains("contact_law.c_n"), input_error);
 }

@@ -90,8 +90,26 @@ inline laws::bonded_cell<> run_law(const mill_config& c) {
 /// invalid or the bodies do not fit in the drum.
 template <SimulatorConfig C = mill_simulation_config>
 mill_sample<C> build_sample(const mill_config& c, const std::function<void(double, double)>& on_settle = {},
-                            bool settle_first = true) {
+                            bool settle_first = true);
+
+/// The restitution rule of the run from the config's e_n, e_t.
+inline restitution::weighted_mean run_restitution(const mill_config& c) {
+  restitution::weighted_mean r;
+  r.e_n = c.material.e_n;
+  r.e_t = c.material.e_t;
+  return r;
+}
+
+/// The same with the run's law and restitution rule given explicitly: the way to run the mill with
+/// a custom policy (C::contact_law must model laws::BondingLaw). The config's material fields are
+/// then used for placement, settling and tessellation only.
+template <SimulatorConfig C>
+requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_with(
+    const mill_config& c, const typename C::contact_law& law, const typename C::restitution& restitution,
+    const std::function<void(double, double)>& on_settle = {}, bool settle_first = true) {
   c.validate();
+  law.validate();
+  restitution.validate();
   const mill_derived d = derive(c);
   const double radius = 0.5 * c.drum.diameter;
   rng g(derive_seed(c.seed, 1));
@@ -189,10 +207,7 @@ mill_sample<C> build_sample(const mill_config& c, const std::function<void(doubl
   rep.settle_time = settle.time();
 
   // 3. Tessellate in place and start the drum.
-  restitution::weighted_mean restitution;
-  restitution.e_n = c.material.e_n;
-  restitution.e_t = c.material.e_t;
-  mill_sample<C> out{simulation<C>(run_parameters(c), run_law(c), restitution), {}, {}, {}};
+  mill_sample<C> out{simulation<C>(run_parameters(c), law, restitution), {}, {}, {}};
   out.sim.add_drum(body::drum_wall{{0, 0}, radius, d.omega, 0});
   const tessellation::voronoi generator{c.material.d_cell, c.material.alpha};
   const auto& bodies = settle.bodies();
@@ -217,6 +232,12 @@ mill_sample<C> build_sample(const mill_config& c, const std::function<void(doubl
   rep.s0 = m0.specific_surface;
   out.report = rep;
   return out;
+}
+
+template <SimulatorConfig C>
+mill_sample<C> build_sample(const mill_config& c, const std::function<void(double, double)>& on_settle,
+                            bool settle_first) {
+  return build_sample_with<C>(c, run_law(c), run_restitution(c), on_settle, settle_first);
 }
 
 }  // namespace cdbcm::mill
