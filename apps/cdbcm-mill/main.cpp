@@ -9,7 +9,11 @@
 //   checkpoint.bin       restart state every output.checkpoint_interval and on Ctrl-C (--resume)
 // Usage: cdbcm-mill [--preset NAME] [--config FILE] [--set key=value]... [--output-dir DIR]
 //                   [--resume] [--build-only] [--list-presets] [--help]
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -21,6 +25,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "cdbcm/io/atomic_file.hpp"
@@ -204,6 +209,18 @@ void remove_stale_temporaries(const fs::path& dir) {
     if (entry.path().filename().string().rfind("checkpoint.bin.tmp.", 0) == 0) fs::remove(entry.path(), ec);
 }
 
+// Makes what was written to `file` durable before a checkpoint records its size.
+void sync_file(const fs::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const int error = errno;
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error("cannot sync '" + file.string() +
+                             "': " + std::generic_category().message(error));
+  }
+  ::close(fd);
+}
+
 // Cuts `file` back to `size` bytes (what it held at the checkpoint).
 void truncate_to(const fs::path& file, std::uint64_t size) {
   if (!fs::exists(file))
@@ -374,6 +391,8 @@ int main(int argc, char** argv) {
       events_csv.flush();
       if (!series || !events_csv)
         throw std::runtime_error("cannot write the CSV files in " + opt.output_dir.string());
+      sync_file(series_path);
+      sync_file(events_path);
       st.series_bytes = fs::file_size(series_path);
       st.events_bytes = fs::file_size(events_path);
       io::checkpoint_writer out(fingerprint);
