@@ -7,8 +7,8 @@ Writes, in --out (default: the first run folder):
   size_and_surface.png  <d>/<d0> (number and area-weighted) and S/S0 against revolutions, every
                         run overlaid (Figs. 6 and 8)
 and in each run folder:
-  breakage_map.png      positions of the breakage events in the drum frame, coloured by
-                        revolution, tension and shear marked apart (Figs. 7 and 10)
+  breakage_map.png      positions of the breakage events in the laboratory frame centred on the
+                        drum, coloured by revolution, tension and shear marked apart (Figs. 7, 10)
   snapshot.png          the last VTK frame: cells coloured by their parent's damage from intact
                         green to black, balls grey, force chains as lines whose width is
                         proportional to the normal force (Figs. 4, 5 and 9)
@@ -37,11 +37,12 @@ def read_csv(path):
 
 
 def label_of(run_dir):
-    try:
-        with open(os.path.join(run_dir, "manifest.json")) as f:
-            return json.load(f).get("preset", os.path.basename(os.path.normpath(run_dir)))
-    except (OSError, ValueError):
-        return os.path.basename(os.path.normpath(run_dir))
+    """The run folder's name (sweeps name folders after their cases), else the preset."""
+    name = os.path.basename(os.path.normpath(run_dir))
+    if name:
+        return name
+    with open(os.path.join(run_dir, "manifest.json")) as f:
+        return json.load(f).get("preset", run_dir)
 
 
 def drum_radius(run_dir):
@@ -78,10 +79,19 @@ def plot_events(run_dir):
     radius = drum_radius(run_dir)
     fig, ax = plt.subplots(figsize=(5.5, 5))
     ax.add_patch(plt.Circle((0, 0), radius, fill=False, color="k", lw=1))
+    # The CSV holds positions in the frame turning with the drum; the paper's maps are in the
+    # laboratory frame centred on the drum (where the charge cascades), so turn them back by the
+    # drum's angle at the event, 2 pi revolutions.
+    def lab(r):
+        a = 2 * math.pi * float(r["revolution"])
+        x, y = float(r["x_drum"]), float(r["y_drum"])
+        return math.cos(a) * x - math.sin(a) * y, math.sin(a) * x + math.cos(a) * y
+
     for mode, marker in (("tension", "o"), ("shear", "^")):
         sel = [r for r in rows if r["mode"] == mode]
         if sel:
-            sc = ax.scatter([float(r["x_drum"]) for r in sel], [float(r["y_drum"]) for r in sel],
+            pts = [lab(r) for r in sel]
+            sc = ax.scatter([p[0] for p in pts], [p[1] for p in pts],
                             c=[float(r["revolution"]) for r in sel], s=4, marker=marker, cmap="viridis",
                             label=f"{mode} ({len(sel)})")
     if rows:
@@ -90,7 +100,7 @@ def plot_events(run_dir):
     ax.set_aspect("equal")
     ax.set_xlim(-1.05 * radius, 1.05 * radius)
     ax.set_ylim(-1.05 * radius, 1.05 * radius)
-    ax.set_title(f"breakage events, drum frame ({len(rows)} points)")
+    ax.set_title(f"breakage events, laboratory frame ({len(rows)} points)")
     fig.tight_layout()
     path = os.path.join(run_dir, "breakage_map.png")
     fig.savefig(path, dpi=110)
