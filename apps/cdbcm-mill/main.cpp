@@ -542,8 +542,8 @@ int main(int argc, char** argv) {
         next_frame += config.output.vtk_interval;
       }
       if (config.output.checkpoint_interval > 0 && t >= st.next_checkpoint - 0.5 * h) {
+        st.next_checkpoint += config.output.checkpoint_interval;  // saved as the next one due
         write_checkpoint();
-        st.next_checkpoint += config.output.checkpoint_interval;
       }
       if (s + 1 == opt.crash_after_steps) std::_Exit(137);    // test aid: as kill -9
       if (s + 1 == opt.stop_after_steps) interrupted = true;  // as Ctrl-C
