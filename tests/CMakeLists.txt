@@ -127,7 +127,9 @@ set_tests_properties(static/umbrella_includes_every_public_header PROPERTIES LAB
 
 # Self-contained headers: one translation unit per public header, including only that header
 # (twice, so that a missing include guard fails too). Part of the default build, so a header
-# that needs an include it does not have breaks `cmake --build`.
+# that needs an include it does not have breaks `cmake --build`. A compile-only check: the
+# sanitizer build, which runs code, leaves it out (it would only repeat it, slowly).
+if(NOT CDBCM_SANITIZE)
 file(GLOB_RECURSE cdbcm_ct_public_headers CONFIGURE_DEPENDS RELATIVE "${cdbcm_ct_include_dir}"
      "${cdbcm_ct_include_dir}/cdbcm/*.hpp")
 list(FILTER cdbcm_ct_public_headers EXCLUDE REGEX "/detail/")
@@ -144,6 +146,7 @@ foreach(cdbcm_ct_header IN LISTS cdbcm_ct_public_headers)
 endforeach()
 add_library(cdbcm_self_contained_headers OBJECT ${cdbcm_ct_header_sources})
 target_link_libraries(cdbcm_self_contained_headers PRIVATE cdbcm_dev)
+endif()
 
 # ODR: two translation units including the umbrella header, linked into one program.
 add_executable(cdbcm_test_odr "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_a.cpp"
