@@ -442,7 +442,7 @@ inline mill_config ball_number_case(int count) {
 
 /// A small case that shows breakage within minutes on two cores. The drum is a third of the
 /// paper's; the rpm is scaled by sqrt(R_paper / R) to keep the paper's Froude number, so the
-/// charge moves in the same regime. About 50 pentagons of the paper's sizes and four 10 mm balls
+/// charge moves in the same regime. About 50 pentagons of the paper's sizes and six 10 mm balls
 /// of the paper's density (D_b / <d0> = 4, like ball_size_10mm). The time step (five times the
 /// paper-run default, h v stays below 0.03 d_cell), the looser tolerance and the 200-sweep cap are
 /// chosen for speed, not accuracy: 2 revolutions take about a minute.
@@ -456,7 +456,7 @@ inline mill_config demo_case() {
   c.powder.area =
       pentagons * regular_polygon_area(5, 1.0) * number_mean_square_size(c.powder.d_min, c.powder.d_max);
   c.balls.diameter = 0.010;
-  c.balls.count = 4;
+  c.balls.count = 6;
   c.material.d_cell = 5e-4;
   c.numerics.time_step = 5e-5;
   c.numerics.tolerance = 1e-3;
