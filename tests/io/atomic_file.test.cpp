@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cdbcm/random.hpp"
+#include "scratch_dir.hpp"
 
 using cdbcm::input_error;
 using cdbcm::io::write_file_atomically;
@@ -23,27 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh directory per test case (CTest runs cases in parallel), removed afterwards.
-struct scratch_dir {
-  fs::path path;
-  scratch_dir() {
-    static std::atomic<int> counter{0};
-    path = fs::temp_directory_path() /
-           ("cdbcm_atomic_file_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~scratch_dir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-  // Names of everything in the directory, to see that no temporary was left behind.
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path)) names.push_back(e.path().filename().string());
-    return names;
-  }
-};
+using scratch = cdbcm::testing::scratch_dir;
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -63,7 +44,7 @@ std::string random_bytes(std::size_t size, std::uint64_t seed) {
 }  // namespace
 
 TEST_CASE("write_file_atomically writes the contents, and only the target remains") {
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   const fs::path target = dir.path / "frame.vtp";
   write_file_atomically(target, "hello\nworld\n");
   CHECK(slurp(target) == "hello\nworld\n");
@@ -71,7 +52,7 @@ TEST_CASE("write_file_atomically writes the contents, and only the target remain
 }
 
 TEST_CASE("write_file_atomically writes an empty file") {
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   const fs::path target = dir.path / "empty";
   write_file_atomically(target, std::string_view{});
   CHECK(fs::exists(target));
@@ -79,7 +60,7 @@ TEST_CASE("write_file_atomically writes an empty file") {
 }
 
 TEST_CASE("overwriting replaces the whole content, also by a shorter one") {
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   const fs::path target = dir.path / "state.txt";
   write_file_atomically(target, "a long first version of the file\n");
   write_file_atomically(target, "short\n");
@@ -88,7 +69,7 @@ TEST_CASE("overwriting replaces the whole content, also by a shorter one") {
 }
 
 TEST_CASE("the callback variant streams the content") {
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   const fs::path target = dir.path / "numbers.txt";
   write_file_atomically(target, [](std::ostream& out) {
     for (int k = 0; k < 5; ++k) out << k << ' ';
@@ -97,7 +78,7 @@ TEST_CASE("the callback variant streams the content") {
 }
 
 TEST_CASE("a relative target is written in the working directory's subdirectory it names") {
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   struct restore_cwd {
     fs::path previous = fs::current_path();
     ~restore_cwd() { fs::current_path(previous); }
@@ -111,7 +92,7 @@ TEST_CASE("a relative target is written in the working directory's subdirectory 
 }
 
 TEST_CASE("writing into a missing directory throws input_error naming the path and creates nothing") {
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   const fs::path target = dir.path / "missing" / "frame.vtp";
   try {
     write_file_atomically(target, "x");
@@ -128,14 +109,14 @@ TEST_CASE("writing into a missing directory throws input_error naming the path a
 }
 
 TEST_CASE("a path naming no file is rejected") {
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   const fs::path target = dir.path / "";  // ends in a separator
   CHECK_THROWS_AS(write_file_atomically(target, "x"), input_error);
   CHECK(dir.entries().empty());
 }
 
 TEST_CASE("a callback that throws midway leaves the old content and no temporary") {
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   const fs::path target = dir.path / "series.pvd";
   write_file_atomically(target, "old content\n");
   const std::string partial = random_bytes(200000, 7);  // more than the stream buffer holds
@@ -150,7 +131,7 @@ TEST_CASE("a callback that throws midway leaves the old content and no temporary
 }
 
 TEST_CASE("a callback that leaves the stream failed is an error, and the old content stays") {
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   const fs::path target = dir.path / "state.txt";
   write_file_atomically(target, "old");
   try {
@@ -169,7 +150,7 @@ TEST_CASE("a callback that leaves the stream failed is an error, and the old con
 TEST_CASE("a failed rename throws naming the path and the reason, and removes the temporary") {
   // A non-empty directory at the target cannot be replaced by a file (and root cannot bypass
   // that, unlike permission bits).
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   const fs::path target = dir.path / "occupied";
   fs::create_directory(target);
   write_file_atomically(target / "inside", "keep");
@@ -189,7 +170,7 @@ TEST_CASE("a failed rename throws naming the path and the reason, and removes th
 }
 
 TEST_CASE("the replaced file keeps the permission bits of the old one") {
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   const fs::path target = dir.path / "script.sh";
   write_file_atomically(target, "#!/bin/sh\n");
   fs::permissions(target, fs::perms::owner_all | fs::perms::group_read);
@@ -199,7 +180,7 @@ TEST_CASE("the replaced file keeps the permission bits of the old one") {
 }
 
 TEST_CASE("10 MB round-trip bitwise, from a string and streamed in pieces of every size") {
-  scratch_dir dir;
+  scratch dir("cdbcm_atomic_file");
   const std::string big = random_bytes(10 * 1024 * 1024, 42);
   const fs::path target = dir.path / "big.bin";
   write_file_atomically(target, big);

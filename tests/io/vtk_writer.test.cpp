@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "scratch_dir.hpp"
+
 using cdbcm::input_error;
 using cdbcm::io::line_frame;
 using cdbcm::io::polygon_frame;
@@ -25,21 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A fresh directory per test case (CTest runs cases in parallel), removed afterwards.
-struct scratch_dir {
-  fs::path path;
-  scratch_dir() {
-    static std::atomic<int> counter{0};
-    path = fs::temp_directory_path() /
-           ("cdbcm_vtk_writer_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~scratch_dir() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-};
+using scratch = cdbcm::testing::scratch_dir;
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -178,7 +166,7 @@ void check_rejected(const fs::path& file, const std::function<void()>& write, co
 }  // namespace
 
 TEST_CASE("a polygon frame is well-formed PolyData with the counts, cells and points written") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   const fs::path file = dir.path / "bodies.vtp";
   const polygon_frame frame = two_polygons();
   write_vtp(file, frame);
@@ -211,7 +199,7 @@ TEST_CASE("a polygon frame is well-formed PolyData with the counts, cells and po
 }
 
 TEST_CASE("cell data of a polygon frame round-trips bitwise through strtod") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   const fs::path file = dir.path / "bodies.vtp";
   const polygon_frame frame = two_polygons();
   write_vtp(file, frame);
@@ -229,7 +217,7 @@ TEST_CASE("cell data of a polygon frame round-trips bitwise through strtod") {
 }
 
 TEST_CASE("a line frame is well-formed PolyData with one two-point line per entry") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   const fs::path file = dir.path / "contacts.vtp";
   const line_frame frame = two_lines();
   write_vtp(file, frame);
@@ -255,7 +243,7 @@ TEST_CASE("a line frame is well-formed PolyData with one two-point line per entr
 }
 
 TEST_CASE("frames without cells (a step without contacts) are valid files") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   line_frame no_contacts;
   no_contacts.scalars = {{"normal_impulse", {}}};
   write_vtp(dir.path / "contacts.vtp", no_contacts);
@@ -272,7 +260,7 @@ TEST_CASE("frames without cells (a step without contacts) are valid files") {
 }
 
 TEST_CASE("field names are escaped for XML") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   polygon_frame frame = two_polygons();
   frame.scalars[0].first = "a<b & \"c\"";
   write_vtp(dir.path / "bodies.vtp", frame);
@@ -284,7 +272,7 @@ TEST_CASE("field names are escaped for XML") {
 }
 
 TEST_CASE("every inconsistent polygon frame is rejected naming the field, and nothing is written") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   const fs::path file = dir.path / "bodies.vtp";
   const auto rejects = [&](const std::function<void(polygon_frame&)>& spoil, const std::string& field,
                            const std::vector<std::string>& mentions = {}) {
@@ -317,7 +305,7 @@ TEST_CASE("every inconsistent polygon frame is rejected naming the field, and no
 }
 
 TEST_CASE("non-finite numbers in a polygon frame are rejected with their index") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   const fs::path file = dir.path / "bodies.vtp";
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -334,7 +322,7 @@ TEST_CASE("non-finite numbers in a polygon frame are rejected with their index")
 }
 
 TEST_CASE("every inconsistent or non-finite line frame is rejected naming the field") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   const fs::path file = dir.path / "contacts.vtp";
   const auto rejects = [&](const std::function<void(line_frame&)>& spoil, const std::string& field,
                            const std::vector<std::string>& mentions = {}) {
@@ -359,7 +347,7 @@ TEST_CASE("every inconsistent or non-finite line frame is rejected naming the fi
 }
 
 TEST_CASE("a rejected frame leaves the previous file of that name untouched") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   const fs::path file = dir.path / "bodies.vtp";
   write_vtp(file, two_polygons());
   const std::string before = slurp(file);
@@ -395,7 +383,7 @@ std::size_t occurrences(const std::string& doc, const std::string& text) {
 }  // namespace
 
 TEST_CASE("the pvd lists every step and part in order and is valid after each add") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   const fs::path pvd = dir.path / "run.pvd";
   pvd_series series(pvd);
   CHECK_FALSE(fs::exists(pvd));
@@ -429,7 +417,7 @@ TEST_CASE("the pvd lists every step and part in order and is valid after each ad
 }
 
 TEST_CASE("pvd_series rejects bad entries, keeps the file unchanged, and rolls back a failed write") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   const fs::path pvd = dir.path / "run.pvd";
   pvd_series series(pvd);
   series.add(1.0, "a.vtp");
@@ -462,7 +450,7 @@ TEST_CASE("pvd_series rejects bad entries, keeps the file unchanged, and rolls b
 }
 
 TEST_CASE("file names in the pvd are escaped for XML and use forward slashes") {
-  scratch_dir dir;
+  scratch dir("cdbcm_vtk_writer");
   pvd_series series(dir.path / "run.pvd");
   series.add(0.0, fs::path("out") / "a&b.vtp");
   const std::string doc = slurp(dir.path / "run.pvd");

@@ -14,20 +14,15 @@
 #include <vector>
 
 #include "cdbcm/mill/sample_builder.hpp"
+#include "mill_support.hpp"
 
 using namespace cdbcm;
 
 namespace {
-// A 4 cm drum at the paper's Froude number with about 20 pentagons and two 8 mm balls; weak
-// cells so that bonds break within the few hundred steps of the test.
-mill::mill_config small_mill() {
-  mill::mill_config c = mill::preset("demo");
-  c.drum.diameter = 0.04;
-  c.powder.area = 20 * 3.566e-6;
-  c.balls.diameter = 0.008;
-  c.balls.count = 2;
-  c.output.settle_max_time = 0.3;
-  c.numerics.time_step = 5e-5;
+// The small mill of the mill tests with weak cells, so that bonds break within the few hundred
+// steps of the test.
+mill::mill_config weak_small_mill() {
+  mill::mill_config c = testing::small_mill();
   c.material.c_n = 2e3;
   return c;
 }
@@ -111,7 +106,7 @@ TEST_CASE("the archive round-trips scalars, vectors, nested vectors and strings"
 }
 
 TEST_CASE("a restored mill continues bitwise like the uninterrupted one") {
-  const mill::mill_config c = small_mill();
+  const mill::mill_config c = weak_small_mill();
   auto a = mill::build_sample(c);
   constexpr int n = 300, m = 300;
   for (int k = 0; k < n; ++k) a.sim.step();
@@ -153,7 +148,7 @@ TEST_CASE("a restored mill continues bitwise like the uninterrupted one") {
 }
 
 TEST_CASE("truncated, corrupt and foreign checkpoints are refused, naming the file") {
-  const mill::mill_config c = small_mill();
+  const mill::mill_config c = weak_small_mill();
   auto a = mill::build_sample(c, {}, false);
   for (int k = 0; k < 5; ++k) a.sim.step();
   const std::string good = save(a, "run A");

@@ -7,22 +7,11 @@
 #include <cmath>
 
 #include "cdbcm/solver/sweep/alternating.hpp"
+#include "mill_support.hpp"
 
 using namespace cdbcm;
 
-namespace {
-// A 4 cm drum at the paper's Froude number with about 20 pentagons and two 8 mm balls.
-mill::mill_config small_mill() {
-  mill::mill_config c = mill::preset("demo");
-  c.drum.diameter = 0.04;
-  c.powder.area = 20 * 3.566e-6;
-  c.balls.diameter = 0.008;
-  c.balls.count = 2;
-  c.output.settle_max_time = 0.3;
-  c.numerics.time_step = 5e-5;
-  return c;
-}
-}  // namespace
+using testing::small_mill;
 
 TEST_CASE("the builder places what the config asks for and tessellates it into bonded cells") {
   const mill::mill_config c = small_mill();

@@ -147,29 +147,23 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
     }
   }
   const double pitch = c.powder.d_max * 1.08;
-  const std::vector<geometry::vec2> s = slots(pitch);
-  double placed_area = 0;
-  std::size_t slot = 0, free_slots = 0;
-  for (const auto& p : s) {
-    bool blocked = false;
-    for (const auto& b : ball_centres)
-      if ((p - b).norm() < 0.5 * (c.balls.diameter + pitch) * 1.02) blocked = true;
-    free_slots += !blocked;
+  // The powder slots clear of the balls, bottom up.
+  std::vector<geometry::vec2> s;
+  for (const auto& p : slots(pitch)) {
+    const bool blocked = std::any_of(ball_centres.begin(), ball_centres.end(), [&](const geometry::vec2& b) {
+      return (p - b).norm() < 0.5 * (c.balls.diameter + pitch) * 1.02;
+    });
+    if (!blocked) s.push_back(p);
   }
+  double placed_area = 0;
+  std::size_t slot = 0;
   while (placed_area < c.powder.area) {
-    while (slot < s.size()) {
-      bool blocked = false;
-      for (const auto& b : ball_centres)
-        if ((s[slot] - b).norm() < 0.5 * (c.balls.diameter + pitch) * 1.02) blocked = true;
-      if (!blocked) break;
-      ++slot;
-    }
     if (slot >= s.size()) {
       const double missing = c.powder.area - placed_area;
-      throw input_error("powder.area", "the powder does not fit in the drum beside the balls: " +
-                                           std::to_string(free_slots) + " placement slots hold " +
-                                           cdbcm::detail::format_value(placed_area) + " m^2, short by " +
-                                           cdbcm::detail::format_value(missing) + " m^2");
+      throw input_error("powder.area",
+                        "the powder does not fit in the drum beside the balls: " + std::to_string(s.size()) +
+                            " placement slots hold " + cdbcm::detail::format_value(placed_area) +
+                            " m^2, short by " + cdbcm::detail::format_value(missing) + " m^2");
     }
     const double size =
         1.0 / (1.0 / c.powder.d_min - g.uniform() * (1.0 / c.powder.d_min - 1.0 / c.powder.d_max));
