@@ -15,8 +15,10 @@ namespace cdbcm {
 /// field() names what was wrong (for example "material.density" or "vertex 3").
 class input_error : public std::invalid_argument {
  public:
+  /// what() reads "field: message".
   input_error(std::string field, const std::string& message)
       : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
+  /// The name of the offending field or item.
   const std::string& field() const noexcept { return field_; }
 
  private:

@@ -21,15 +21,20 @@ inline std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
   return splitmix64(s);
 }
 
+/// xoshiro256** generator: fast, 256 bits of state, and the same stream on every platform
+/// (std:: distributions are not portable, so sampling helpers are written on top of next()).
 class rng {
  public:
+  /// Seeds the four state words from splitmix64(seed).
   explicit rng(std::uint64_t seed = 0) { reseed(seed); }
 
+  /// Restarts the stream as if constructed with seed.
   void reseed(std::uint64_t seed) {
     std::uint64_t s = seed;
     for (auto& w : state_) w = splitmix64(s);
   }
 
+  /// The next 64 random bits.
   std::uint64_t next() {
     const std::uint64_t result = rotl(state_[1] * 5, 7) * 9;
     const std::uint64_t t = state_[1] << 17;

@@ -11,8 +11,11 @@
 
 namespace cdbcm::bcm {
 
+/// Union-find over 0..n-1 with path halving and union by size: the fragments of a parent are
+/// the classes of its cells under "joined by a bond with an intact point".
 class disjoint_sets {
  public:
+  /// n singletons.
   explicit disjoint_sets(std::uint32_t n = 0) { reset(n); }
 
   /// n singletons 0..n-1 (keeps the capacity: no allocation when n does not grow).
@@ -22,8 +25,10 @@ class disjoint_sets {
     std::iota(parent_.begin(), parent_.end(), 0u);
   }
 
+  /// Number of elements.
   std::uint32_t size() const { return static_cast<std::uint32_t>(parent_.size()); }
 
+  /// Representative of x's class (compresses the path on the way).
   std::uint32_t find(std::uint32_t x) {
     while (parent_[x] != x) {
       parent_[x] = parent_[parent_[x]];
@@ -43,6 +48,7 @@ class disjoint_sets {
     return true;
   }
 
+  /// True if a and b are in the same class.
   bool connected(std::uint32_t a, std::uint32_t b) { return find(a) == find(b); }
 
  private:

@@ -47,33 +47,33 @@ inline constexpr parent_index no_parent = std::numeric_limits<parent_index>::max
 /// One parent particle: its cells are the bodies [first_cell, first_cell + cell_count) and its
 /// bonds the simulation's bonds [first_bond, first_bond + bond_count).
 struct parent_record {
-  body::body_index first_cell = 0;
-  std::uint32_t cell_count = 0;
-  std::uint32_t first_bond = 0;
-  std::uint32_t bond_count = 0;
-  double area = 0;              ///< m^2, the sum of its cells' areas
-  double perimeter = 0;         ///< outline perimeter P0 of the intact particle (m)
-  double size = 0;              ///< circumscribed (smallest enclosing circle) diameter at creation (m)
-  double interface_length = 0;  ///< total length of its internal interfaces (m)
+  body::body_index first_cell = 0;  ///< body index of its first cell
+  std::uint32_t cell_count = 0;     ///< number of cells (consecutive bodies)
+  std::uint32_t first_bond = 0;     ///< index of its first bond in the simulation
+  std::uint32_t bond_count = 0;     ///< number of bonds (consecutive)
+  double area = 0;                  ///< m^2, the sum of its cells' areas
+  double perimeter = 0;             ///< outline perimeter P0 of the intact particle (m)
+  double size = 0;                  ///< circumscribed (smallest enclosing circle) diameter at creation (m)
+  double interface_length = 0;      ///< total length of its internal interfaces (m)
 };
 
 /// One fragment at the time of measurement.
 struct fragment {
-  parent_index parent = 0;
+  parent_index parent = 0;              ///< the particle it comes from
   body::body_index representative = 0;  ///< its lowest-index cell (a stable fragment id)
-  std::uint32_t cell_count = 0;
-  double area = 0;            ///< m^2
-  double size = 0;            ///< smallest enclosing circle diameter (m)
-  double free_perimeter = 0;  ///< m
+  std::uint32_t cell_count = 0;         ///< number of cells
+  double area = 0;                      ///< m^2
+  double size = 0;                      ///< smallest enclosing circle diameter (m)
+  double free_perimeter = 0;            ///< m
 };
 
 /// Whole-sample observables (physics.md section 5.4).
 struct sample_measures {
-  std::uint32_t fragments = 0;
+  std::uint32_t fragments = 0;         ///< number of fragments (an intact particle counts as one)
   double powder_area = 0;              ///< m^2, conserved
   double free_perimeter = 0;           ///< P_free (m)
-  double number_mean_size = 0;         ///< <d>, number mean over fragments (m)
-  double area_weighted_mean_size = 0;  ///< <d>_A = sum A_f d_f / sum A_f (m)
+  double number_mean_size = 0;         ///< \<d\>, number mean over fragments (m)
+  double area_weighted_mean_size = 0;  ///< \<d\>_A = sum A_f d_f / sum A_f (m)
   double specific_surface = 0;         ///< S = P_free / A_p (1/m)
   double mean_damage = 0;              ///< mean of D_p over parents
   double broken_interface_length = 0;  ///< sum of the broken points' shares (m)
@@ -101,6 +101,10 @@ inline std::vector<double> passing_fraction(std::span<const fragment> fragments,
   return out;
 }
 
+/// The breakable particles of a Bonded Cell Method sample: which cells make up which parent,
+/// the fragments (connected cells through bonds with an intact point, tracked by union-find and
+/// rebuilt only for parents touched by breakage), damage and the size and surface measures.
+/// It adds bodies and bonds to a simulation it does not own; call update(sim) after each step.
 class particle_set {
  public:
   /// Cuts `outline` (world coordinates) into cells with `generator` and adds them to `sim` as
@@ -154,7 +158,9 @@ class particle_set {
     return parent;
   }
 
+  /// Every parent particle, by parent index.
   std::span<const parent_record> parents() const { return parents_; }
+  /// Number of parent particles.
   std::size_t parent_count() const { return parents_.size(); }
 
   /// Parent of body b, or no_parent for a body that is not a cell of this set (a ball, a wall).

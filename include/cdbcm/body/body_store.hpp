@@ -31,10 +31,16 @@ enum class motion : std::uint8_t {
 /// The velocity state and inverse inertia of one body, packed so that a contact update
 /// touches one cache line per body.
 struct body_velocity {
-  double vx = 0, vy = 0, omega = 0;      ///< m/s, m/s, rad/s
-  double inv_mass = 0, inv_inertia = 0;  ///< 1/(kg/m), 1/(kg m)
+  double vx = 0;           ///< velocity of the centroid, x (m/s)
+  double vy = 0;           ///< velocity of the centroid, y (m/s)
+  double omega = 0;        ///< angular velocity, counter-clockwise (rad/s)
+  double inv_mass = 0;     ///< 1/mass (1/(kg/m)); 0 for kinematic bodies and the ground slot
+  double inv_inertia = 0;  ///< 1/moment of inertia about the centroid (1/(kg m)); 0 likewise
 };
 
+/// Every body of a simulation in structure-of-arrays form: shapes (local vertices), mass
+/// properties, positions and the packed velocity records the solver sweeps over. Index size() is
+/// the ground slot that walls use in contact rows (zero velocity and inverse mass).
 class body_store {
  public:
   /// Number of bodies (the ground slot is not counted).
@@ -80,13 +86,20 @@ class body_store {
   }
 
   // --- state --------------------------------------------------------------------------------
+  /// Centroid of body b (m).
   const geometry::vec2& position(body_index b) const { return position_[b]; }
+  /// Rotation of body b from its local frame (rad).
   double angle(body_index b) const { return angle_[b]; }
+  /// Velocity of the centroid of body b (m/s).
   geometry::vec2 velocity(body_index b) const { return {velocity_[b].vx, velocity_[b].vy}; }
+  /// Angular velocity of body b (rad/s).
   double omega(body_index b) const { return velocity_[b].omega; }
+  /// Whether body b is dynamic or kinematic.
   motion kind(body_index b) const { return kind_[b]; }
+  /// True if body b moves under forces and impulses.
   bool is_dynamic(body_index b) const { return kind_[b] == motion::dynamic; }
 
+  /// Places body b with its centroid at x (m) and rotation angle (rad); throws input_error on NaN.
   void set_position(body_index b, const geometry::vec2& x, double angle) {
     require_finite("body.position.x", x.x());
     require_finite("body.position.y", x.y());
@@ -94,6 +107,7 @@ class body_store {
     position_[b] = x;
     angle_[b] = angle;
   }
+  /// Sets the velocity (m/s) and angular velocity (rad/s) of body b; throws input_error on NaN.
   void set_velocity(body_index b, const geometry::vec2& v, double omega) {
     require_finite("body.velocity.x", v.x());
     require_finite("body.velocity.y", v.y());
@@ -107,8 +121,11 @@ class body_store {
   double mass(body_index b) const { return mass_[b]; }        ///< kg/m
   double inertia(body_index b) const { return inertia_[b]; }  ///< kg m, about the centroid
   double area(body_index b) const { return area_[b]; }        ///< m^2
+  /// Areal density of body b (kg/m^3 times the unit thickness: kg/m per m^2).
   double density(body_index b) const { return density_[b]; }
+  /// Largest centroid-to-vertex distance of body b (m).
   double bounding_radius(body_index b) const { return bounding_radius_[b]; }
+  /// Vertices of body b in its local frame, centroid at the origin (m).
   std::span<const geometry::vec2> local_vertices(body_index b) const {
     return {local_vertices_.data() + vertex_offset_[b], vertex_count_[b]};
   }
@@ -117,6 +134,7 @@ class body_store {
   std::span<const geometry::vec2> world_vertices(body_index b) const {
     return {world_vertices_.data() + vertex_offset_[b], vertex_count_[b]};
   }
+  /// Outward unit normals of body b's edges, edge k from vertex k to k+1.
   std::span<const geometry::vec2> world_normals(body_index b) const {
     return {world_normals_.data() + vertex_offset_[b], vertex_count_[b]};
   }
@@ -143,10 +161,14 @@ class body_store {
 
   /// The packed velocity records, one per body plus the ground slot at index size().
   std::span<body_velocity> velocities() { return velocity_; }
+  /// Read-only view of the velocity records (ground slot included).
   std::span<const body_velocity> velocities() const { return velocity_; }
 
+  /// Centroids of every body, by index (m).
   std::span<const geometry::vec2> positions() const { return position_; }
+  /// Rotation angles of every body, by index (rad).
   std::span<const double> angles() const { return angle_; }
+  /// Bounding radii of every body, by index (m).
   std::span<const double> bounding_radii() const { return bounding_radius_; }
 
   /// Every array, for restart checkpoints (io/checkpoint.hpp).

@@ -21,8 +21,10 @@ struct drum_wall {
   double omega = 0;             ///< angular velocity (rad/s), counter-clockwise > 0
   double angle = 0;             ///< current rotation angle (rad), advanced by omega * h
 
+  /// Material velocity of the wall at point x (m/s): omega x (x - center).
   geometry::vec2 velocity_at(const geometry::vec2& x) const { return geometry::cross(omega, x - center); }
 
+  /// Throws input_error naming the field if the centre or rate is not finite or the radius not > 0.
   void validate() const {
     require_finite("drum.center.x", center.x());
     require_finite("drum.center.y", center.y());
@@ -38,8 +40,10 @@ struct plane_wall {
   geometry::vec2 normal{0, 1};    ///< unit normal into the free space
   geometry::vec2 velocity{0, 0};  ///< m/s
 
+  /// Material velocity of the wall (m/s), the same at every point.
   geometry::vec2 velocity_at(const geometry::vec2&) const { return velocity; }
 
+  /// Throws input_error naming the field if a coordinate is not finite or the normal is not a unit vector.
   void validate() const {
     require_finite("plane.point.x", point.x());
     require_finite("plane.point.y", point.y());

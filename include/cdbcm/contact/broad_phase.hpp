@@ -35,6 +35,7 @@ namespace cdbcm::contact {
 /// Two body indices, first < second.
 using body_pair = std::pair<std::uint32_t, std::uint32_t>;
 
+/// Tuning of the uniform-grid broad phase; the defaults suit polydisperse polygons with a few large balls.
 struct broad_phase_settings {
   /// Bodies with R > this x the median radius are handled as large bodies (dimensionless, > 0).
   double large_radius_factor = 2.0;
@@ -43,12 +44,16 @@ struct broad_phase_settings {
   double max_cells_per_body = 4.0;
 };
 
+/// Uniform-grid broad phase: all body pairs whose bounding circles come closer than a search
+/// distance. Bodies much larger than the median (balls among powder) are kept out of the grid and
+/// tested against it by range queries, so that the cell size follows the small bodies.
 class broad_phase {
  public:
   /// Returns false to exclude the pair (i, j), i < j, from the output.
   using pair_filter = std::function<bool(std::uint32_t, std::uint32_t)>;
 
   broad_phase() = default;
+  /// Throws input_error naming the field if a setting is out of range.
   explicit broad_phase(const broad_phase_settings& settings) : settings_(settings) { validate_settings(); }
 
   /// Excludes pairs for which keep(i, j) is false (for example cells sharing only a Voronoi vertex,
@@ -82,6 +87,7 @@ class broad_phase {
     return pairs_;
   }
 
+  /// The pairs found by the last find_pairs call, sorted.
   const std::vector<body_pair>& pairs() const { return pairs_; }
   /// Number of bodies treated as large in the last call.
   std::size_t large_count() const { return large_.size(); }
@@ -387,10 +393,15 @@ class verlet_list {
 
   /// Candidate pairs (i < j), sorted; valid until the next rebuild.
   const std::vector<body_pair>& pairs() const { return broad_.pairs(); }
+  /// True if the last update rebuilt the candidate list.
   bool rebuilt_last_update() const { return rebuilt_; }
+  /// Rebuilds since construction.
   std::size_t rebuild_count() const { return rebuilds_; }
+  /// The search distance the list guarantees (m).
   double alert_distance() const { return alert_; }
+  /// Extra margin of the stored list beyond the alert distance (m).
   double skin() const { return skin_; }
+  /// The grid broad phase that builds the list.
   const broad_phase& grid() const { return broad_; }
 
   /// Everything that decides later rebuilds and the pair order, for restart checkpoints

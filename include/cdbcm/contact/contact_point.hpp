@@ -9,6 +9,8 @@
 
 namespace cdbcm::contact {
 
+/// One contact point of a narrow phase: position, normal (from j to i) and gap at the
+/// intermediate configuration, with a feature key for the warm start.
 struct contact_point {
   geometry::vec2 position;  ///< x_c (m): the point on the candidate (incident) body
   geometry::vec2 normal;    ///< unit normal from the antagonist j to the candidate i

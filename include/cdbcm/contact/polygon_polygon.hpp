@@ -41,6 +41,7 @@ struct pair_manifold {
   int count = 0;  ///< 0, 1 or 2 points
   bool first_is_candidate =
       false;  ///< true if polygon a (first argument) is the candidate i (n points towards a)
+  /// The points; only the first `count` are meaningful.
   contact_point points[2];
   int reference_edge = -1;         ///< edge of the reference polygon whose normal is n, for hysteresis
   bool reference_on_first = true;  ///< true if that edge belongs to polygon a
@@ -66,21 +67,27 @@ struct polygon_contact_settings {
 /// incident edge. The two points of a side-side contact are both keyed as kind 1 with the incident
 /// edge and the end of the overlap they sit at (side 1 towards reference vertex k+1, side 0 towards k).
 struct polygon_feature {
+  /// Edge of the reference polygon whose normal is the contact normal.
   int reference_edge = 0;
   int incident_index = 0;  ///< vertex index (kind 0) or edge index (kind 1) on the incident polygon
   bool clipped = false;    ///< kind bit
   int side = 0;            ///< side bit
+  /// True if the reference edge belongs to the second polygon (b).
   bool reference_on_second = false;
 
+  /// Largest incident index that fits its 14 bits.
   static constexpr int max_incident_index = (1 << 14) - 1;
+  /// Largest reference edge index that fits its 15 bits.
   static constexpr int max_reference_edge = (1 << 15) - 1;
 
+  /// The 32-bit key laid out as above.
   constexpr std::uint32_t pack() const {
     return static_cast<std::uint32_t>(side & 1) | (static_cast<std::uint32_t>(clipped) << 1) |
            (static_cast<std::uint32_t>(reference_on_second) << 2) |
            (static_cast<std::uint32_t>(incident_index) << 3) |
            (static_cast<std::uint32_t>(reference_edge) << 17);
   }
+  /// The fields of a key made by pack().
   static constexpr polygon_feature unpack(std::uint32_t key) {
     polygon_feature f;
     f.side = static_cast<int>(key & 1u);

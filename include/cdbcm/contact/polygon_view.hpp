@@ -15,6 +15,7 @@
 
 namespace cdbcm::contact {
 
+/// A polygon as the narrow phase reads it: world vertices and edge normals, without copies.
 struct polygon_view {
   std::span<const geometry::vec2> vertices;  ///< CCW vertices (m)
   std::span<const geometry::vec2> normals;   ///< outward unit normal of edge k, vertex k to k+1

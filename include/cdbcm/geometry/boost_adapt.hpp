@@ -38,6 +38,10 @@
 #include "cdbcm/geometry/detail/ring_cleanup.hpp"
 #include "cdbcm/geometry/vec.hpp"
 
+/// \cond BOOST_GEOMETRY_REGISTRATION
+// Registration of vec2 as a Boost.Geometry point and convex_polygon as an open, counter-clockwise
+// ring: implementation detail of the clipping and intersection functions, left out of the API
+// reference.
 namespace boost::geometry::traits {
 
 template <>
@@ -90,6 +94,7 @@ struct range_const_iterator<cdbcm::geometry::convex_polygon> {
 };
 
 }  // namespace boost
+/// \endcond
 
 namespace cdbcm::geometry {
 

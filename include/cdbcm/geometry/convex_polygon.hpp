@@ -22,6 +22,9 @@
 
 namespace cdbcm::geometry {
 
+/// A validated convex polygon: at least three counter-clockwise vertices, no repeated or collinear
+/// vertex, non-zero area. Area, centroid and polar moment are computed once at construction.
+/// An instance always satisfies these invariants, which is why the vertices are read-only.
 class convex_polygon {
  public:
   /// Relative tolerance (against the squared size of the polygon) below which a turn is
@@ -36,13 +39,20 @@ class convex_polygon {
   /// the message names the offending vertex index (of the input order).
   explicit convex_polygon(std::vector<vec2> vertices) : vertices_(std::move(vertices)) { validate(); }
 
+  /// Same as the vector constructor: `convex_polygon{{0, 0}, {1, 0}, {0, 1}}`.
   convex_polygon(std::initializer_list<vec2> vertices) : convex_polygon(std::vector<vec2>(vertices)) {}
 
+  /// Number of vertices.
   std::size_t size() const { return vertices_.size(); }
+  /// Vertex k, counter-clockwise from vertex 0 (m).
   const vec2& vertex(std::size_t k) const { return vertices_[k]; }
+  /// Vertex k (m).
   const vec2& operator[](std::size_t k) const { return vertices_[k]; }
+  /// All vertices, counter-clockwise (m).
   std::span<const vec2> vertices() const { return vertices_; }
+  /// Iterator to the first vertex.
   auto begin() const { return vertices_.begin(); }
+  /// Iterator past the last vertex.
   auto end() const { return vertices_.end(); }
 
   /// Edge k runs from vertex k to vertex k+1.
@@ -75,6 +85,7 @@ class convex_polygon {
     return std::sqrt(r2);
   }
 
+  /// Axis-aligned bounding box of the vertices (m).
   aabb bounding_box() const {
     aabb box{vertices_[0], vertices_[0]};
     for (const auto& p : vertices_) {

@@ -29,6 +29,7 @@
 
 namespace cdbcm::geometry {
 
+/// A circle: the smallest enclosing circle of a fragment gives its size.
 struct circle {
   vec2 center{0, 0};  ///< (m)
   double radius = 0;  ///< (m)

@@ -80,10 +80,14 @@ concept self_serializing = requires(T& t, Archive& ar) {
 /// callback of write_file_atomically).
 class checkpoint_writer {
  public:
+  /// False: serialize() functions shared by writer and reader test it to size containers.
   static constexpr bool loading = false;
 
+  /// A writer for a run identified by `fingerprint` (the reader refuses another run's file).
   explicit checkpoint_writer(std::string_view fingerprint) : fingerprint_(fnv1a64(fingerprint)) {}
 
+  /// Appends value: plain data as bytes, vectors and strings with their length, and types with
+  /// a serialize(archive) member through it.
   template <class T>
   void io(const T& value) {
     using U = std::remove_cv_t<T>;
@@ -159,6 +163,7 @@ class checkpoint_writer {
 /// they were written. Every failure is a cdbcm::input_error whose field is the file name.
 class checkpoint_reader {
  public:
+  /// True: serialize() functions resize containers before reading into them.
   static constexpr bool loading = true;
 
   /// Reads `file` and checks it was written for `fingerprint`.
@@ -175,6 +180,7 @@ class checkpoint_reader {
     verify(fingerprint);
   }
 
+  /// Overwrites value with the next item, read as checkpoint_writer::io wrote it.
   template <class T>
   void io(T& value) {
     static_assert(!std::is_const_v<T>, "checkpoint_reader::io needs a modifiable value");
@@ -220,6 +226,7 @@ class checkpoint_reader {
     if (pos_ != end_) fail("has " + std::to_string(end_ - pos_) + " unread payload bytes (another format?)");
   }
 
+  /// Throws input_error naming the file, for serialize() functions that find an inconsistent value.
   [[noreturn]] void fail(const std::string& message) const {
     throw input_error(name_, "checkpoint " + message);
   }

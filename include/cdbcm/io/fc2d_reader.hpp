@@ -47,10 +47,11 @@ namespace cdbcm::io {
 /// The storage code of W in an FC2D file.
 enum class fc2d_storage : int { dense = 0, sparse_block = 1, csparse = 2 };
 
+/// One recorded FC2D problem as read from its file.
 struct fc2d_file {
   std::string name;  ///< the file name without directory and ".dat", or the source name given
-  fc2d_storage storage = fc2d_storage::dense;
-  solver::delassus_problem problem;
+  fc2d_storage storage = fc2d_storage::dense;  ///< how W was stored in the file
+  solver::delassus_problem problem;            ///< W, q and the friction coefficients
 };
 
 namespace detail {

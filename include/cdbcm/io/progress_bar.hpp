@@ -12,8 +12,12 @@
 
 namespace cdbcm::io {
 
+/// A one-line progress bar with elapsed time and ETA for long runs. On a terminal it redraws in
+/// place at most every min_interval_seconds; into a file or pipe (a batch job's log) it prints a
+/// new line at most every 10 s, so logs stay short.
 class progress_bar {
  public:
+  /// A bar drawn on `stream`, started now.
   explicit progress_bar(std::FILE* stream = stderr, double min_interval_seconds = 0.25)
       : stream_(stream),
         interactive_(isatty(fileno(stream)) != 0),
@@ -46,8 +50,10 @@ class progress_bar {
     if (interactive_) std::fputc('\n', stream_);
   }
 
+  /// Seconds since construction.
   double elapsed_seconds() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
 
+  /// A duration as "1h02m03s", "2m03s" or "3s".
   static std::string format_duration(double seconds) {
     const long s = static_cast<long>(seconds + 0.5);
     char buf[32];

@@ -42,11 +42,13 @@ using vector_field = std::pair<std::string, std::vector<std::array<double, 3>>>;
 /// other in (x, y), and offsets[k] the end of polygon k in them (polygon k is the vertices
 /// offsets[k - 1] .. offsets[k] - 1, with offsets[-1] = 0).
 struct polygon_frame {
-  std::vector<double> x, y;
-  std::vector<std::uint32_t> offsets;
-  std::vector<scalar_field> scalars;
-  std::vector<vector_field> vectors;
+  std::vector<double> x;               ///< vertex x coordinates, polygon after polygon (m)
+  std::vector<double> y;               ///< vertex y coordinates (m)
+  std::vector<std::uint32_t> offsets;  ///< end of each polygon's vertices in x and y
+  std::vector<scalar_field> scalars;   ///< cell fields, one value per polygon
+  std::vector<vector_field> vectors;   ///< cell fields, one 3-vector per polygon
 
+  /// Number of polygons.
   std::size_t polygon_count() const noexcept { return offsets.size(); }
   /// Throws input_error unless the arrays describe polygons of >= 3 vertices with one value
   /// of each field per polygon, all finite, and every field named once.
@@ -56,10 +58,14 @@ struct polygon_frame {
 /// Line segments, one per contact for example: line k runs from (x0[k], y0[k]) to
 /// (x1[k], y1[k]). A frame without lines is valid (a step without contacts).
 struct line_frame {
-  std::vector<double> x0, y0, x1, y1;
-  std::vector<scalar_field> scalars;
-  std::vector<vector_field> vectors;
+  std::vector<double> x0;             ///< start x of each line (m)
+  std::vector<double> y0;             ///< start y (m)
+  std::vector<double> x1;             ///< end x (m)
+  std::vector<double> y1;             ///< end y (m)
+  std::vector<scalar_field> scalars;  ///< cell fields, one value per line
+  std::vector<vector_field> vectors;  ///< cell fields, one 3-vector per line
 
+  /// Number of lines.
   std::size_t line_count() const noexcept { return x0.size(); }
   /// Throws input_error unless the four coordinate arrays have one finite value per line and
   /// every field one finite value per line under a name of its own.
@@ -343,6 +349,7 @@ inline void write_vtp(const std::filesystem::path& file, const line_frame& frame
 /// to the .pvd's directory, which is how ParaView resolves them.
 class pvd_series {
  public:
+  /// A series that will write `pvd_file`; nothing is written until the first add().
   explicit pvd_series(std::filesystem::path pvd_file) : pvd_file_(std::move(pvd_file)) {
     if (pvd_file_.filename().empty())
       throw input_error("pvd_series.pvd_file", "must name a file, got '" + pvd_file_.string() + "'");
@@ -387,7 +394,9 @@ class pvd_series {
     });
   }
 
+  /// The .pvd file this series writes.
   const std::filesystem::path& file() const noexcept { return pvd_file_; }
+  /// Number of (time, part) entries.
   std::size_t size() const noexcept { return entries_.size(); }
 
  private:

@@ -22,10 +22,20 @@
 
 namespace cdbcm::laws {
 
+/// The Bonded Cell Method's cohesive interface law (models BondingLaw). An intact point of an
+/// interface of length l carries l/2 of it and is rigid-plastic: it sticks while its impulse lies
+/// inside the envelope
+/// \f[ -C_n \tfrac{l}{2} h \le R_n, \qquad |R_t| \le \max\!\big(0,\ \beta C_n \tfrac{l}{2} h + \mu R_n\big)
+/// \f] (Mohr-Coulomb; the capped envelope drops the \f$\mu R_n\f$ term), yields on it while the plastic
+/// displacement \f$\Delta\f$ accumulates, and breaks for good once
+/// \f$ \sqrt{\max(\Delta_n, 0)^2 + \Delta_t^2} \ge \epsilon \f$. Broken and never-bonded points follow
+/// the Friction law (Signorini-Coulomb with mu by default).
 template <ContactLaw Friction = signorini_coulomb>
 struct bonded_cell {
+  /// Requirement (2) of ContactLaw.
   static constexpr std::string_view name = "bonded_cell";
 
+  /// Per-point memory: intact or not, the share of the interface, the plastic displacement.
   struct point_state {
     bool bonded = false;                        ///< intact cohesive point
     double length = 0;                          ///< l_a, the interface length this point carries (m)
@@ -38,7 +48,7 @@ struct bonded_cell {
   double beta = 1.0;      ///< C_t / C_n, ratio of the shear to the tensile threshold, >= 0
   double epsilon = 1e-6;  ///< distance threshold (m), > 0
   double mu = 0.4;        ///< friction coefficient in the Mohr-Coulomb envelope of intact points, >= 0
-  cohesive_envelope envelope = cohesive_envelope::mohr_coulomb;
+  cohesive_envelope envelope = cohesive_envelope::mohr_coulomb;  ///< shape of the shear threshold
   /// Fraction in [0, 1] of an intact point's positional drift (geometric relative displacement
   /// minus the plastic one) corrected in each step. Velocity-level constraints solved to a finite
   /// tolerance let bonded cells creep apart or into each other by many epsilon over a run; this
@@ -63,13 +73,18 @@ struct bonded_cell {
     return s;
   }
 
+  /// BondingLaw (B2): whether the point is still intact.
   static bool is_bonded(const point_state& s) { return s.bonded; }
+  /// BondingLaw (B4): the plastic displacement (Delta_t, Delta_n) (m).
   static velocity2 plastic_displacement(const point_state& s) { return {s.delta_t, s.delta_n}; }
 
+  /// Intact points always take part in the sweep; the others when the friction law says so.
   bool is_active(const local_problem& p, const point_state& s) const {
     return s.bonded || friction.is_active(p, s.friction);
   }
 
+  /// The exact local solution: the cohesive rigid-plastic solve for an intact point (with the
+  /// drift correction beyond the dead band), the friction law's otherwise.
   local_solution solve_local(const local_problem& p, const point_state& s) const {
     if (!s.bonded) return friction.solve_local(p, s.friction);
     const double n_c = c_n * s.length * p.time_step;
@@ -102,6 +117,7 @@ struct bonded_cell {
     return false;
   }
 
+  /// Throws input_error naming the field (contact_law.c_n, ...) for a parameter out of range.
   void validate() const {
     require_non_negative("contact_law.c_n", c_n);
     require_non_negative("contact_law.beta", beta);

@@ -37,6 +37,7 @@ enum class cohesive_envelope : std::uint8_t { mohr_coulomb, shifted_cone, box };
 struct shear_envelope {
   double cohesion = 0;  ///< c (N s/m)
   double slope = 0;     ///< s (dimensionless)
+  /// Shear capacity T(r_n) (N s/m) at normal impulse r_n.
   double capacity(double r_n) const { return std::max(0.0, cohesion + slope * r_n); }
 };
 

@@ -22,14 +22,17 @@ struct impulse2 {
 
 /// A relative velocity in the contact frame (m/s).
 struct velocity2 {
-  double t = 0;
+  double t = 0;  ///< tangential component
   double n = 0;  ///< > 0 when separating
 };
 
 /// The local problem of one contact point.
 struct local_problem {
-  double w_tt = 0, w_tn = 0, w_nn = 0;  ///< symmetric positive definite Delassus block (m/s per N s/m)
-  double b_t = 0, b_n = 0;              ///< end-of-step relative velocity without this point's impulse (m/s)
+  double w_tt = 0;  ///< Delassus block W, tt entry (m/s per N s/m); W is symmetric positive definite
+  double w_tn = 0;  ///< W, tn = nt entry
+  double w_nn = 0;  ///< W, nn entry
+  double b_t = 0;   ///< end-of-step tangential relative velocity without this point's impulse (m/s)
+  double b_n = 0;   ///< the same, normal
   /// E u- from the restitution rule (a law adds it if it uses restitution); for an intact bonded point,
   /// the drift velocity of BondingLaw (B4) instead.
   velocity2 restitution_shift;
@@ -54,9 +57,10 @@ enum class contact_status : std::uint8_t {
   yielding,        ///< a cohesive point at its threshold (plastic flow)
 };
 
+/// The impulse a law assigns to a point and the branch of the law it lies on.
 struct local_solution {
-  impulse2 r;
-  contact_status status = contact_status::open;
+  impulse2 r;                                    ///< impulse over the step (N s/m)
+  contact_status status = contact_status::open;  ///< which branch of the law
 };
 
 }  // namespace cdbcm::laws

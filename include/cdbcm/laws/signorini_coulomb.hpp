@@ -28,7 +28,11 @@
 
 namespace cdbcm::laws {
 
-enum class gap_rule : std::uint8_t { predictive, velocity };
+/// Which points take part in the sweep and how a positive gap enters (see the file comment).
+enum class gap_rule : std::uint8_t {
+  predictive,  ///< every detected point; at g_m > 0 the condition is on u_n+ + g_m / h
+  velocity,    ///< only points with g_m <= 0, on the velocity alone
+};
 
 namespace detail {
 inline bool unilateral_active(const local_problem& p, gap_rule rule) {
@@ -41,11 +45,16 @@ inline double unilateral_normal_shift(const local_problem& p) {
 }
 }  // namespace detail
 
+/// Signorini + Coulomb on the restitution-weighted velocity \f$ w = u^+ + E u^- \f$:
+/// \f[ 0 \le R_n \perp \tilde w_n \ge 0, \qquad |R_t| \le \mu R_n, \qquad
+///     |R_t| < \mu R_n \Rightarrow w_t = 0, \qquad |R_t| = \mu R_n \Rightarrow R_t w_t \le 0. \f]
+/// The paper's contact law (mu = 0.4); models ContactLaw with the optional requirement (7).
 struct signorini_coulomb {
+  /// Requirement (2) of ContactLaw.
   static constexpr std::string_view name = "signorini_coulomb";
   /// The friction coefficient of the point, set from mu or wall_mu when it is detected.
   struct point_state {
-    double mu = 0.4;
+    double mu = 0.4;  ///< dimensionless
   };
 
   double mu = 0.4;  ///< Coulomb friction coefficient between bodies (dimensionless, >= 0); 0.4 in the paper
@@ -54,19 +63,23 @@ struct signorini_coulomb {
   double wall_mu = -1;
   gap_rule rule = gap_rule::predictive;  ///< activity and positive-gap treatment (see above)
 
+  /// Requirement (7): mu between bodies, wall_mu (if set) against walls.
   point_state make_point_state(pair_kind kind) const {
     return {kind == pair_kind::against_wall && wall_mu >= 0 ? wall_mu : mu};
   }
 
+  /// Requirement (4): by the gap rule.
   bool is_active(const local_problem& p, const point_state&) const {
     return detail::unilateral_active(p, rule);
   }
 
+  /// Requirement (5): the exact 2x2 Coulomb solve (laws/coulomb_local_solver.hpp).
   local_solution solve_local(const local_problem& p, const point_state& s) const {
     return solve_coulomb_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + p.restitution_shift.t,
                                p.b_n + detail::unilateral_normal_shift(p), s.mu);
   }
 
+  /// Requirement (6): mu >= 0, wall_mu finite.
   void validate() const {
     require_non_negative("contact_law.mu", mu);
     require_finite("contact_law.wall_mu", wall_mu);
@@ -76,20 +89,25 @@ struct signorini_coulomb {
 /// Frictionless unilateral contact (Signorini only): signorini_coulomb with mu = 0, kept as a
 /// type of its own so that an experiment can name it in a config struct.
 struct frictionless {
+  /// Requirement (2) of ContactLaw.
   static constexpr std::string_view name = "frictionless";
+  /// No memory.
   struct point_state {};
 
-  gap_rule rule = gap_rule::predictive;
+  gap_rule rule = gap_rule::predictive;  ///< activity and positive-gap treatment
 
+  /// By the gap rule.
   bool is_active(const local_problem& p, const point_state&) const {
     return detail::unilateral_active(p, rule);
   }
 
+  /// Normal impulse only.
   local_solution solve_local(const local_problem& p, const point_state&) const {
     return solve_coulomb_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + p.restitution_shift.t,
                                p.b_n + detail::unilateral_normal_shift(p), 0.0);
   }
 
+  /// Nothing to check.
   void validate() const {}
 };
 

@@ -59,19 +59,23 @@ inline double paper_powder_area() {
   return regular_polygon_area(paper_ball_sides, paper_ball_diameter) / table2_powder_share_per_15mm_ball;
 }
 
+/// The drum (config keys drum.*).
 struct drum_config {
   double diameter = 0.15;   ///< inner diameter (m)
   double rpm = 50;          ///< rotation speed (revolutions per minute), constant
   double revolutions = 50;  ///< run length; the duration is revolutions * 60 / rpm (60 s in the paper)
   double wall_mu = 0.4;     ///< friction coefficient against the drum wall
+  /// Memberwise comparison.
   bool operator==(const drum_config&) const = default;
 };
 
+/// The breakable pentagons before tessellation (config keys powder.*).
 struct powder_config {
   double area = paper_powder_area();  ///< total solid powder area V_p (m^2)
   double d_min = 0.002;               ///< smallest circumscribed diameter of a pentagon (m)
   double d_max = 0.003;               ///< largest circumscribed diameter (m)
   double density = 2030;              ///< kg/m^3
+  /// Memberwise comparison.
   bool operator==(const powder_config&) const = default;
 };
 
@@ -85,9 +89,11 @@ struct material_config {
   double alpha = 0.5;     ///< cell-shape regularity, 0 (disordered) to 1 (hexagons)
   double e_n = 0;         ///< normal restitution of the weighted-mean rule
   double e_t = 0;         ///< tangential restitution
+  /// Memberwise comparison.
   bool operator==(const material_config&) const = default;
 };
 
+/// The unbreakable grinding balls (config keys balls.*).
 struct balls_config {
   double diameter = paper_ball_diameter;  ///< circumscribed diameter D_b (m)
   /// Number of balls; -1 means "from ball_to_powder_ratio" (rounded to the nearest count).
@@ -97,6 +103,7 @@ struct balls_config {
   double ball_to_powder_ratio = 2.3;
   double density = 11000;        ///< kg/m^3
   int sides = paper_ball_sides;  ///< the balls are regular polygons with this many sides
+  /// Memberwise comparison.
   bool operator==(const balls_config&) const = default;
 };
 
@@ -107,6 +114,7 @@ struct numerics_config {
   int max_iterations = 1000;     ///< NLGS sweeps per step at most
   double alert_distance = 5e-5;  ///< contacts are detected below this gap (m)
   double verlet_skin = 1.25e-4;  ///< neighbour-list skin (m)
+  /// Memberwise comparison.
   bool operator==(const numerics_config&) const = default;
 };
 
@@ -118,22 +126,26 @@ struct output_config {
   /// s between restart checkpoints; 0 = none. 6 s is 5 revolutions at 50 rpm, ten per paper run.
   double checkpoint_interval = 6;
   double settle_max_time = 2;  ///< s of settling under gravity at most, before the drum starts
+  /// Memberwise comparison.
   bool operator==(const output_config&) const = default;
 };
 
+/// Everything that defines a ball-mill run, grouped as in the JSON config files (docs/mill.md);
+/// the defaults are the paper's (ball-number study at 25 balls of 15 mm).
 struct mill_config {
-  drum_config drum;
-  powder_config powder;
-  material_config material;
-  balls_config balls;
-  numerics_config numerics;
-  output_config output;
-  std::uint64_t seed = 1;  ///< seeds every random draw of the run (placement, orientations, cells)
+  drum_config drum;          ///< drum.*
+  powder_config powder;      ///< powder.*
+  material_config material;  ///< material.*
+  balls_config balls;        ///< balls.*
+  numerics_config numerics;  ///< numerics.*
+  output_config output;      ///< output.*
+  std::uint64_t seed = 1;    ///< seeds every random draw of the run (placement, orientations, cells)
 
   /// Throws cdbcm::input_error naming the dotted key ("powder.d_min"), the accepted range and
   /// the value. The cross checks name the first key of the pair.
   void validate() const;
 
+  /// Memberwise comparison.
   bool operator==(const mill_config&) const = default;
 };
 
@@ -227,13 +239,14 @@ struct mill_derived {
   double d0_number_mean = 0;           ///< number-mean initial size (m)
   double d0_area_weighted = 0;         ///< area-weighted mean initial size (m)
   double drum_to_ball_diameter = 0;    ///< D_drum / D_b (Table 2)
-  double ball_to_d0 = 0;               ///< D_b / area-weighted <d0> (Table 2 uses 2.5 mm)
+  double ball_to_d0 = 0;               ///< D_b / area-weighted \<d0\> (Table 2 uses 2.5 mm)
   double table2_vb_vp_column = 0;      ///< 1 + V_b / V_p: what Table 2 prints as "V_b/V_p"
   double table2_U = 0;            ///< V_p / ((1 - phi) V_b): powder over ball-bed voids; inf without balls
   double filling_degree = 0;      ///< J = (V_b + V_p) / (phi A_drum)
   double mean_particle_area = 0;  ///< number-mean pentagon area (5/8) sin 72 deg d_min d_max (m^2)
   double particles_expected = 0;  ///< V_p / mean_particle_area
   double cells_expected = 0;      ///< V_p / d_cell^2
+  /// Memberwise comparison.
   bool operator==(const mill_derived&) const = default;
 };
 
@@ -443,7 +456,7 @@ inline mill_config ball_number_case(int count) {
 /// A small case that shows breakage within minutes on two cores. The drum is a third of the
 /// paper's; the rpm is scaled by sqrt(R_paper / R) to keep the paper's Froude number, so the
 /// charge moves in the same regime. About 50 pentagons of the paper's sizes and six 10 mm balls
-/// of the paper's density (D_b / <d0> = 4, like ball_size_10mm). The time step (five times the
+/// of the paper's density (D_b / \<d0\> = 4, like ball_size_10mm). The time step (five times the
 /// paper-run default, h v stays below 0.03 d_cell), the looser tolerance and the 200-sweep cap are
 /// chosen for speed, not accuracy: 2 revolutions take about a minute.
 inline mill_config demo_case() {

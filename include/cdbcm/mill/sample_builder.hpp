@@ -33,16 +33,19 @@ namespace cdbcm::mill {
 /// The simulator of the mill: the paper's BCM law (cells) with Coulomb friction afterwards and
 /// between all bodies, the weighted-mean restitution rule, shuffled sweeps.
 struct mill_simulation_config : default_config {
-  using contact_law = laws::bonded_cell<>;
+  using contact_law = laws::bonded_cell<>;  ///< cohesive cells, Coulomb friction once broken
 };
 
 /// What the builder made (the quantities a user checks before a long run).
 struct build_report {
-  std::uint32_t particles = 0, cells = 0, bonds = 0, balls = 0;
-  double powder_area = 0;  ///< placed V_p (m^2)
-  double ball_area = 0;    ///< placed V_b (m^2)
-  double settle_time = 0;  ///< simulated settling time (s)
-  std::uint64_t settle_steps = 0;
+  std::uint32_t particles = 0;      ///< breakable parents
+  std::uint32_t cells = 0;          ///< cells of all parents
+  std::uint32_t bonds = 0;          ///< bonded interfaces (two points each)
+  std::uint32_t balls = 0;          ///< grinding balls
+  double powder_area = 0;           ///< placed V_p (m^2)
+  double ball_area = 0;             ///< placed V_b (m^2)
+  double settle_time = 0;           ///< simulated settling time (s)
+  std::uint64_t settle_steps = 0;   ///< time steps of settling
   double settle_kinetic_ratio = 0;  ///< E_kin / (potential energy released) at the end of settling
   bool settled = false;             ///< the ratio fell below settle_kinetic_threshold
   double d0_number_mean = 0;        ///< measured on the tessellated sample (m)
@@ -53,12 +56,14 @@ struct build_report {
 /// Settling stops once E_kin is below this fraction of the potential energy released.
 inline constexpr double settle_kinetic_threshold = 1e-4;
 
+/// A built mill: the simulation (drum, balls, cells, bonds) ready to turn, the particle set that
+/// measures fragmentation, the ball bodies and the build report.
 template <SimulatorConfig C = mill_simulation_config>
 struct mill_sample {
-  simulation<C> sim;
-  bcm::particle_set particles;
+  simulation<C> sim;                    ///< the simulator, at t = 0 with the drum about to start
+  bcm::particle_set particles;          ///< parents, fragments and measures
   std::vector<body::body_index> balls;  ///< body indices of the balls
-  build_report report;
+  build_report report;                  ///< what was built
 };
 
 /// Simulation parameters of the run from the config's numerics.

@@ -16,14 +16,20 @@
 
 namespace cdbcm::restitution {
 
+/// The paper's rule (its Eq. 1): the contact law acts on the weighted mean velocities
+/// \f[ u_n = \frac{u_n^+ + e_n u_n^-}{1 + e_n}, \qquad u_t = \frac{u_t^+ + e_t u_t^-}{1 + e_t}, \f]
+/// passed to it as the shift \f$ E u^- = (e_t u_t^-, e_n u_n^-) \f$. Models RestitutionRule.
 struct weighted_mean {
+  /// Requirement (2) of RestitutionRule.
   static constexpr std::string_view name = "weighted_mean";
 
   double e_n = 0.0;  ///< normal restitution coefficient in [0, 1] (dimensionless)
   double e_t = 0.0;  ///< tangential restitution coefficient in [0, 1] (dimensionless)
 
+  /// Requirement (3): (e_t u_t-, e_n u_n-) (m/s).
   laws::velocity2 shift(const laws::velocity2& u_minus) const { return {e_t * u_minus.t, e_n * u_minus.n}; }
 
+  /// Requirement (4): e_n and e_t in [0, 1].
   void validate() const {
     require_in_range("restitution.e_n", e_n, 0.0, 1.0);
     require_in_range("restitution.e_t", e_t, 0.0, 1.0);
@@ -32,8 +38,11 @@ struct weighted_mean {
 
 /// Perfectly inelastic contact (e_n = e_t = 0): the end-of-step velocity alone enters the law.
 struct none {
+  /// Requirement (2) of RestitutionRule.
   static constexpr std::string_view name = "none";
+  /// Requirement (3): always zero.
   laws::velocity2 shift(const laws::velocity2&) const { return {0, 0}; }
+  /// Requirement (4): nothing to check.
   void validate() const {}
 };
 

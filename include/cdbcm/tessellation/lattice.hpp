@@ -14,7 +14,10 @@
 
 namespace cdbcm::tessellation {
 
+/// Regular hexagonal cells of area d_cell^2 clipped by the parent (a perfectly ordered
+/// reference against which the Voronoi disorder can be compared). Models TessellationGenerator.
 struct lattice {
+  /// Requirement (2) of TessellationGenerator.
   static constexpr std::string_view name = "lattice";
 
   /// Cell size (m): the interior cells are regular hexagons of area d_cell^2. > 0.

@@ -18,9 +18,11 @@ namespace cdbcm::tessellation {
 /// A side shared by cells cell_a < cell_b: from p to q counter-clockwise around cell_a (so from
 /// q to p around cell_b), of length |q - p| (m).
 struct shared_side {
-  std::uint32_t cell_a = 0, cell_b = 0;
-  geometry::vec2 p{0, 0}, q{0, 0};
-  double length = 0;
+  std::uint32_t cell_a = 0;  ///< the lower cell index
+  std::uint32_t cell_b = 0;  ///< the higher cell index
+  geometry::vec2 p{0, 0};    ///< first end point (m)
+  geometry::vec2 q{0, 0};    ///< second end point (m)
+  double length = 0;         ///< |q - p| (m)
 };
 
 /// Every pair of cells sharing a side with the same two end points, ordered by (cell_a, cell_b).

@@ -19,7 +19,11 @@
 
 namespace cdbcm::tessellation {
 
+/// The paper's tessellation: Voronoi cells of seeds on a perturbed hexagonal lattice of spacing
+/// set by d_cell, clipped by the parent; alpha sets how far seeds are displaced (alpha = 1 regular,
+/// alpha = 0 strongly disordered). Models TessellationGenerator.
 struct voronoi {
+  /// Requirement (2) of TessellationGenerator.
   static constexpr std::string_view name = "voronoi";
 
   /// Mean cell size (m): a parent of area A gets about A / d_cell^2 cells. > 0.
