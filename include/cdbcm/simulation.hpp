@@ -39,6 +39,7 @@
 
 namespace cdbcm {
 
+/// Time integration, detection and solver settings of a simulation (not its policies).
 struct simulation_parameters {
   double time_step = 1e-5;           ///< h (s), > 0
   double theta = 0.5;                ///< theta of the Moreau-Jean scheme, in [0.5, 1]
@@ -46,8 +47,9 @@ struct simulation_parameters {
   double alert_distance = 5e-5;      ///< points with a gap below it are kept (m), >= 0
   double verlet_skin = 1.25e-4;      ///< extra broad-phase margin (m), >= 0
   std::uint64_t seed = 0;            ///< seeds the sweep order (and nothing else here)
-  solver::solver_parameters solver;
+  solver::solver_parameters solver;  ///< NLGS tolerance, sweep cap, convergence norm
 
+  /// Throws input_error naming the field of the first parameter out of range.
   void validate() const {
     require_positive("time_step", time_step);
     require_in_range("theta", theta, 0.5, 1.0);
@@ -67,27 +69,31 @@ enum class breakage_mode : std::uint8_t { tension, shear };
 
 /// One bonded point reaching its distance threshold.
 struct breakage_event {
-  double time = 0;                ///< end of the step in which it broke (s)
-  geometry::vec2 position{0, 0};  ///< x_c at the step's intermediate configuration (m)
-  body::body_index cell_i = 0, cell_j = 0;
-  std::uint32_t bond = 0;  ///< index of the bond (add_bond's return value)
-  breakage_mode mode = breakage_mode::tension;
+  double time = 0;                              ///< end of the step in which it broke (s)
+  geometry::vec2 position{0, 0};                ///< x_c at the step's intermediate configuration (m)
+  body::body_index cell_i = 0;                  ///< first cell of the bond
+  body::body_index cell_j = 0;                  ///< second cell of the bond
+  std::uint32_t bond = 0;                       ///< index of the bond (add_bond's return value)
+  breakage_mode mode = breakage_mode::tension;  ///< opening or sliding
 };
 
+/// Where one contact point of the last step comes from (parallel to contacts()).
 struct contact_info {
-  solver::contact_key key;
-  contact_source source = contact_source::body_body;
+  solver::contact_key key;                            ///< bodies and feature: the warm-start identity
+  contact_source source = contact_source::body_body;  ///< body pair, drum, plane or bond
   std::uint32_t source_index = 0;  ///< the drum or plane of a wall contact, the bond point of a bond contact
   geometry::vec2 position{0, 0};   ///< x_c at the intermediate configuration (m)
 };
 
+/// What one call of simulation::step() did: contacts, solver convergence, energy budget,
+/// breakage and the time spent per stage.
 struct step_report {
-  std::uint64_t step = 0;          ///< index of the step just done (0-based)
-  double time = 0;                 ///< simulated time at the end of the step (s)
-  std::uint32_t contacts = 0;      ///< points found by the narrow phase
-  std::uint32_t warm_started = 0;  ///< active points that found their previous impulse
-  bool neighbour_list_rebuilt = false;
-  solver::solve_report solve;
+  std::uint64_t step = 0;               ///< index of the step just done (0-based)
+  double time = 0;                      ///< simulated time at the end of the step (s)
+  std::uint32_t contacts = 0;           ///< points found by the narrow phase
+  std::uint32_t warm_started = 0;       ///< active points that found their previous impulse
+  bool neighbour_list_rebuilt = false;  ///< the Verlet list was rebuilt in this step
+  solver::solve_report solve;           ///< sweeps, residuals, convergence
   // Energy budget of the step (J/m), exact for theta = 1/2: the change of kinetic plus potential
   // energy equals contact_work + wall_work.
   double contact_work =
@@ -98,18 +104,26 @@ struct step_report {
   std::uint32_t separating_points = 0;
   std::uint32_t broken_points = 0;  ///< bonded points that broke in this step
   // Wall-clock time spent in each stage (s), for profiling and the benchmarks' counters.
-  double detection_seconds = 0, prepare_seconds = 0, solve_seconds = 0;
+  double detection_seconds = 0;  ///< broad and narrow phase
+  double prepare_seconds = 0;    ///< contact rows, warm start, restitution shifts
+  double solve_seconds = 0;      ///< the NLGS sweeps
 };
 
+/// The composed Contact Dynamics simulator: rigid convex polygons, drum and plane walls, and the
+/// contact law, restitution rule and sweep order named by Config. Each step() is one
+/// Moreau-Jean step: free velocities, detection at the intermediate configuration
+/// \f$ q_m = q + (1-\theta) h v^- \f$, the impulses by nonlinear Gauss-Seidel with warm start, then
+/// \f$ v^+ = v_{free} + M^{-1} H R \f$ and \f$ q^+ = q_m + \theta h v^+ \f$.
 template <SimulatorConfig Config = default_config>
 class simulation {
  public:
-  using config = Config;
-  using law_type = typename Config::contact_law;
-  using restitution_type = typename Config::restitution;
-  using sweep_type = typename Config::sweep_order;
-  using point_state = typename law_type::point_state;
+  using config = Config;                                  ///< the policies
+  using law_type = typename Config::contact_law;          ///< models laws::ContactLaw
+  using restitution_type = typename Config::restitution;  ///< models restitution::RestitutionRule
+  using sweep_type = typename Config::sweep_order;        ///< models solver::sweep::SweepOrder
+  using point_state = typename law_type::point_state;     ///< the law's per-point memory
 
+  /// Validates every parameter and policy (input_error names the first bad field).
   explicit simulation(const simulation_parameters& params = {}, const law_type& law = {},
                       const restitution_type& restitution = {}, const sweep_type& sweep = {})
       : params_(params), law_(law), restitution_(restitution), sweep_(sweep) {
@@ -129,11 +143,13 @@ class simulation {
                                       double omega = 0) {
     return bodies_.add(shape, 1.0, body::motion::kinematic, velocity, omega);
   }
+  /// A drum wall; returns its index in drums().
   std::size_t add_drum(const body::drum_wall& drum) {
     drum.validate();
     drums_.push_back(drum);
     return drums_.size() - 1;
   }
+  /// A plane wall; returns its index in planes().
   std::size_t add_plane(const body::plane_wall& plane) {
     plane.validate();
     planes_.push_back(plane);
@@ -193,6 +209,7 @@ class simulation {
     pb.erase(ib);
     return true;
   }
+  /// True if the pair (a, b) is excluded from detection.
   bool pair_excluded(body::body_index a, body::body_index b) const {
     if (a >= excluded_partners_.size()) return false;
     const auto& pa = excluded_partners_[a];
@@ -214,13 +231,15 @@ class simulation {
     restore_pair(bonds_[k].a, bonds_[k].b);
   }
 
-  /// Number of bonds ever added, and whether bond k still has an intact point.
+  /// Number of bonds ever added.
   std::size_t bond_count() const { return bonds_.size(); }
+  /// Whether bond k still has an intact point.
   bool bond_alive(std::uint32_t k) const { return bonds_[k].alive; }
-  /// The two bodies bond k glues (in add_bond's order) and its interface length (m).
+  /// The two bodies bond k glues (in add_bond's order).
   std::pair<body::body_index, body::body_index> bond_bodies(std::uint32_t k) const {
     return {bonds_[k].a, bonds_[k].b};
   }
+  /// The interface length of bond k (m).
   double bond_length(std::uint32_t k) const { return bonds_[k].length; }
   /// State of point `end` (0 or 1) of bond k.
   const point_state& bond_point_state(std::uint32_t k, int end) const {
@@ -233,33 +252,48 @@ class simulation {
   /// Every bonded point that broke so far, in order.
   std::span<const breakage_event> breakage_events() const { return events_; }
 
+  /// The bodies (positions and velocities may be changed between steps).
   body::body_store& bodies() { return bodies_; }
+  /// The bodies, read-only.
   const body::body_store& bodies() const { return bodies_; }
+  /// The drum walls (rate and angle may be changed between steps).
   std::span<body::drum_wall> drums() { return drums_; }
+  /// The plane walls (velocity may be changed between steps).
   std::span<body::plane_wall> planes() { return planes_; }
+  /// The drum walls, read-only.
   std::span<const body::drum_wall> drums() const { return drums_; }
+  /// The plane walls, read-only.
   std::span<const body::plane_wall> planes() const { return planes_; }
+  /// The parameters given at construction (and later solver settings).
   const simulation_parameters& parameters() const { return params_; }
   /// Changes the solver settings between steps (for example a tighter tolerance for a phase of a run).
   void set_solver_parameters(const solver::solver_parameters& solver) {
     solver.validate();
     params_.solver = solver;
   }
+  /// The contact law instance.
   const law_type& law() const { return law_; }
+  /// The restitution rule instance.
   const restitution_type& restitution() const { return restitution_; }
 
+  /// Simulated time (s).
   double time() const { return time_; }
+  /// Steps done so far.
   std::uint64_t step_count() const { return step_; }
 
   // --- last step's contacts (at its intermediate configuration) ------------------------------
+  /// Every contact point of the last step with its impulse (N s/m) and frame.
   std::span<const solver::contact_row> contacts() const { return rows_; }
+  /// Where each point of contacts() comes from.
   std::span<const contact_info> contact_infos() const { return infos_; }
+  /// The branch of the law each point of contacts() ended on.
   std::span<const laws::contact_status> contact_statuses() const { return status_; }
   /// Work of each point's impulse in the last step, R.(u+ + u-)/2 (J/m; <= 0 when it dissipates;
   /// 0 for inactive points). Sums to step_report::contact_work.
   std::span<const double> contact_work() const { return point_work_; }
 
   // --- energies (J/m) ------------------------------------------------------------------------
+  /// Kinetic energy of the dynamic bodies (J/m).
   double kinetic_energy() const {
     double e = 0;
     for (body::body_index b = 0; b < bodies_.size(); ++b) {
@@ -269,6 +303,7 @@ class simulation {
     }
     return e;
   }
+  /// Gravitational potential energy of the dynamic bodies, zero at the origin (J/m).
   double potential_energy() const {
     double e = 0;
     for (body::body_index b = 0; b < bodies_.size(); ++b)
@@ -335,6 +370,7 @@ class simulation {
   }
 
   // --- time stepping -------------------------------------------------------------------------
+  /// Advances one time step h and reports what happened.
   step_report step() {
     const double h = params_.time_step, theta = params_.theta;
     const std::size_t n = bodies_.size();
