@@ -30,10 +30,11 @@ concept SimulatorConfig = requires {
 &&laws::ContactLaw<typename C::contact_law>&& restitution::RestitutionRule<typename C::restitution>&&
     solver::sweep::SweepOrder<typename C::sweep_order>;
 
+/// The paper's policies; derive from it and replace one type to run an experiment.
 struct default_config {
-  using contact_law = laws::signorini_coulomb;
-  using restitution = restitution::weighted_mean;
-  using sweep_order = solver::sweep::shuffled;
+  using contact_law = laws::signorini_coulomb;     ///< Signorini + Coulomb, mu = 0.4
+  using restitution = restitution::weighted_mean;  ///< the weighted-mean rule (e = 0 by default)
+  using sweep_order = solver::sweep::shuffled;     ///< a fresh random order in every sweep
 };
 
 static_assert(SimulatorConfig<default_config>);

@@ -28,13 +28,19 @@ namespace cdbcm::solver {
 /// A 2x2 block of W in the (t, n) order: u_t += tt r_t + tn r_n, u_n += nt r_t + nn r_n
 /// (m/s per N s/m; the FC2D files are dimensionless).
 struct block2 {
-  double tt = 0, tn = 0, nt = 0, nn = 0;
+  double tt = 0;  ///< tangential velocity per tangential impulse
+  double tn = 0;  ///< tangential velocity per normal impulse
+  double nt = 0;  ///< normal velocity per tangential impulse
+  double nn = 0;  ///< normal velocity per normal impulse
 
+  /// The velocity this block gives to impulse r.
   laws::velocity2 apply(const laws::impulse2& r) const { return {tt * r.t + tn * r.n, nt * r.t + nn * r.n}; }
+  /// Entrywise sum.
   block2& operator+=(const block2& o) {
     tt += o.tt, tn += o.tn, nt += o.nt, nn += o.nn;
     return *this;
   }
+  /// Entrywise equality.
   friend bool operator==(const block2&, const block2&) = default;
 };
 
@@ -42,12 +48,13 @@ struct block2 {
 struct block_entry {
   std::uint32_t row = 0;     ///< block row c (contact whose velocity it changes)
   std::uint32_t column = 0;  ///< block column d (contact whose impulse it multiplies)
-  block2 value;
+  block2 value;              ///< the block added
 };
 
 /// W as compressed block rows. Immutable once built; build with from_entries().
 class delassus_matrix {
  public:
+  /// diagonal_index() of a contact without a diagonal block.
   static constexpr std::uint32_t no_block = 0xFFFFFFFFu;
 
   delassus_matrix() = default;
@@ -82,18 +89,25 @@ class delassus_matrix {
     return m;
   }
 
+  /// Number of block rows (contacts).
   std::size_t contacts() const { return diagonal_.size(); }
+  /// Number of stored blocks.
   std::size_t block_count() const { return block_.size(); }
 
   /// Range [row_begin(c), row_end(c)) of block row c in columns() and blocks().
   std::uint32_t row_begin(std::size_t c) const { return row_start_[c]; }
+  /// End of block row c (see row_begin).
   std::uint32_t row_end(std::size_t c) const { return row_start_[c + 1]; }
+  /// Block column of every stored block, row after row.
   std::span<const std::uint32_t> columns() const { return column_; }
+  /// Every stored block, row after row.
   std::span<const block2> blocks() const { return block_; }
 
   /// Position of W_cc in blocks(), or no_block if W_cc is absent (structurally zero).
   std::uint32_t diagonal_index(std::size_t c) const { return diagonal_[c]; }
+  /// True if W_cc is stored.
   bool has_diagonal(std::size_t c) const { return diagonal_[c] != no_block; }
+  /// W_cc, zero if absent.
   block2 diagonal(std::size_t c) const { return has_diagonal(c) ? block_[diagonal_[c]] : block2{}; }
 
   /// W_cd, zero if not stored.
@@ -143,10 +157,11 @@ class delassus_matrix {
 /// A complete frictional contact problem in the (t, n) order: u = W r + q, and one Coulomb
 /// coefficient per contact.
 struct delassus_problem {
-  delassus_matrix W;
+  delassus_matrix W;               ///< the Delassus operator, in 2x2 blocks
   std::vector<laws::velocity2> q;  ///< free relative velocity per contact (m/s)
   std::vector<double> mu;          ///< Coulomb friction coefficient per contact (dimensionless, >= 0)
 
+  /// Number of contacts.
   std::size_t contacts() const { return mu.size(); }
 
   /// Throws input_error naming the field unless sizes agree, values are finite and mu >= 0.
@@ -157,10 +172,13 @@ struct delassus_problem {
     if (mu.size() != W.contacts())
       throw input_error("delassus_problem.mu", "has " + std::to_string(mu.size()) + " contacts, W has " +
                                                    std::to_string(W.contacts()));
+    // The field names are built only for a value that fails: building three strings per
+    // contact cost more than a whole solve of the 667-contact FC2D file.
     for (std::size_t c = 0; c < q.size(); ++c) {
-      require_finite("delassus_problem.q[" + std::to_string(c) + "].t", q[c].t);
-      require_finite("delassus_problem.q[" + std::to_string(c) + "].n", q[c].n);
-      require_non_negative("delassus_problem.mu[" + std::to_string(c) + "]", mu[c]);
+      if (!std::isfinite(q[c].t)) require_finite("delassus_problem.q[" + std::to_string(c) + "].t", q[c].t);
+      if (!std::isfinite(q[c].n)) require_finite("delassus_problem.q[" + std::to_string(c) + "].n", q[c].n);
+      if (!(std::isfinite(mu[c]) && mu[c] >= 0))
+        require_non_negative("delassus_problem.mu[" + std::to_string(c) + "]", mu[c]);
     }
     for (std::size_t c = 0; c < W.contacts(); ++c)
       for (std::uint32_t k = W.row_begin(c); k < W.row_end(c); ++k) {

@@ -21,6 +21,11 @@ namespace cdbcm::solver {
 /// relative measure would only amplify round-off. The value is the one of the FC2D suite.
 inline constexpr double natural_map_absolute_below = 2.2e-16;
 
+/// The natural-map residual of an FC2D solution: with the De Saxce velocity
+/// \f$ \tilde u_c = (u_t, u_n + \mu_c |u_t|) \f$ of \f$ u = W r + q \f$,
+/// \f[ e_c = r_c - \mathrm{proj}_{K_c}(r_c - \tilde u_c), \qquad
+///     \text{error} = \sqrt{\textstyle\sum_c |e_c|^2} / |q| \f]
+/// (undivided when \f$|q| \le 2.2\times 10^{-16}\f$), \f$K_c\f$ being the Coulomb cone.
 struct natural_map_residual {
   double absolute = 0;  ///< sqrt(sum_c |e_c|^2) (N s/m)
   double q_norm = 0;    ///< |q| (m/s)

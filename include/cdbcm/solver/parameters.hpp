@@ -28,7 +28,7 @@ enum class convergence_norm : std::uint8_t {
 /// Convergence of nonlinear Gauss-Seidel. The max test catches a newly created, under-resolved
 /// contact that the mean would hide (the "newcomer" problem of quadratic norms).
 struct solver_parameters {
-  convergence_norm norm = convergence_norm::velocity_change;
+  convergence_norm norm = convergence_norm::velocity_change;  ///< what e_mean and e_max measure
   double tolerance = 1e-4;     ///< relative impulse change (dimensionless), > 0
   double max_factor = 16.666;  ///< e_max bound as a multiple of tolerance (LMGC90's QM/16), >= 1
   int max_iterations = 1000;   ///< sweep cap per step, >= 1
@@ -36,6 +36,7 @@ struct solver_parameters {
   int check_every = 5;         ///< sweeps between convergence checks, >= 1
   double relaxation = 1.0;     ///< R <- w R* + (1 - w) R_old, in (0, 1]
 
+  /// Throws input_error naming the field (solver.tolerance, ...) of a value out of range.
   void validate() const {
     require_positive("solver.tolerance", tolerance);
     require_in_range("solver.max_factor", max_factor, 1.0, 1e12);
@@ -49,11 +50,11 @@ struct solver_parameters {
 /// What one contact solve did. A step never fails silently: converged says whether the
 /// tolerance was met within max_iterations.
 struct solve_report {
-  int iterations = 0;      ///< sweeps done
-  bool converged = true;   ///< tolerance met (true when there was nothing to solve)
-  double mean_change = 0;  ///< e_mean of the last checked sweep
-  double max_change = 0;   ///< e_max of the last checked sweep
-  std::uint32_t active_points = 0;
+  int iterations = 0;               ///< sweeps done
+  bool converged = true;            ///< tolerance met (true when there was nothing to solve)
+  double mean_change = 0;           ///< e_mean of the last checked sweep
+  double max_change = 0;            ///< e_max of the last checked sweep
+  std::uint32_t active_points = 0;  ///< points in the sweep
 };
 
 }  // namespace cdbcm::solver

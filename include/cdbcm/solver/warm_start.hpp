@@ -18,6 +18,7 @@ namespace cdbcm::solver {
 struct contact_key {
   std::uint64_t pair = 0;     ///< (candidate << 32) | antagonist, walls use ids from wall_id_base
   std::uint32_t feature = 0;  ///< narrow-phase feature key, or the bond point index
+  /// Same pair and feature.
   friend bool operator==(const contact_key&, const contact_key&) = default;
 };
 
@@ -27,6 +28,8 @@ inline std::uint64_t pair_key(std::uint32_t candidate, std::uint32_t antagonist)
   return (static_cast<std::uint64_t>(candidate) << 32) | antagonist;
 }
 
+/// Open-addressing hash table from contact_key to the last step's impulse (or any Value):
+/// the warm start. Sized once per step, no allocation when the number of points does not grow.
 template <class Value>
 class contact_table {
  public:
@@ -58,6 +61,7 @@ class contact_table {
     return nullptr;
   }
 
+  /// Number of entries.
   std::size_t size() const { return size_; }
 
   /// Slots (layout included) and counters, for restart checkpoints (io/checkpoint.hpp): a
