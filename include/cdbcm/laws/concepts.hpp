@@ -3,21 +3,7 @@
 //
 // A contact law decides, for one contact point, whether it takes part in the step and what
 // impulse it carries given its local problem (laws/local_problem.hpp). It never sees the
-// simulator. Requirements, numbered so that diagnostics and docs can refer to them:
-//
-//  (1) L is copyable and default constructible; its parameters are public data members with
-//      units in their comments, checked by validate().
-//  (2) L::name is a static constexpr std::string_view, used in manifests and benchmark labels.
-//  (3) L::point_state is a trivially copyable type the simulator stores for every contact point
-//      of this law (empty for laws without memory; bond state for cohesive laws).
-//  (4) law.is_active(problem, state) -> bool: whether the point enters the sweep this step.
-//      An inactive point carries no impulse.
-//  (5) law.solve_local(problem, state) -> local_solution: the exact solution of the local
-//      problem, the impulse satisfying the law with w = W R + b (+ its own shifts).
-//  (6) law.validate() throws cdbcm::input_error naming the field if a parameter is out of range.
-//  Optional:
-//  (7) law.make_point_state(pair_kind) -> point_state: the state of a newly detected point. Without it
-//      the simulator value-initialises point_state.
+// simulator.
 
 #include <concepts>
 #include <string_view>
@@ -27,6 +13,22 @@
 
 namespace cdbcm::laws {
 
+/// A contact law: for one contact point, whether it takes part in the step and what impulse it
+/// carries given its local problem. Requirements, numbered so that diagnostics and docs can refer
+/// to them:
+///  (1) L is copyable and default constructible; its parameters are public data members with
+///      units in their comments, checked by validate().
+///  (2) L::name is a static constexpr std::string_view, used in manifests and benchmark labels.
+///  (3) L::point_state is a trivially copyable type the simulator stores for every contact point
+///      of this law (empty for laws without memory; bond state for cohesive laws).
+///  (4) law.is_active(problem, state) -> bool: whether the point enters the sweep this step.
+///      An inactive point carries no impulse.
+///  (5) law.solve_local(problem, state) -> local_solution: the exact solution of the local
+///      problem, the impulse satisfying the law with w = W R + b (+ its own shifts).
+///  (6) law.validate() throws cdbcm::input_error naming the field if a parameter is out of range.
+///  Optional:
+///  (7) law.make_point_state(pair_kind) -> point_state: the state of a newly detected point. Without it
+///      the simulator value-initialises point_state.
 template <class L>
 concept ContactLaw = std::copyable<L> && std::default_initializable<L> && requires {
   { L::name } -> std::convertible_to<std::string_view>;
