@@ -16,11 +16,21 @@ option(CDBCM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in cdbcm's ow
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
+# OpenMP is optional: only the parallel sweep order (solver/sweep/partitioned.hpp) uses it, through
+# pragmas that vanish without it (same results, one thread). A program that wants its parts swept
+# on several threads links cdbcm::openmp in a build tree (add_subdirectory, FetchContent), or
+# OpenMP::OpenMP_CXX next to cdbcm::cdbcm with an installed package.
+find_package(OpenMP COMPONENTS CXX)
 
 add_library(cdbcm INTERFACE)
 add_library(cdbcm::cdbcm ALIAS cdbcm)
 target_compile_features(cdbcm INTERFACE cxx_std_20)
 target_link_libraries(cdbcm INTERFACE Eigen3::Eigen Boost::headers)
+if(OpenMP_CXX_FOUND)
+  add_library(cdbcm_openmp INTERFACE)
+  add_library(cdbcm::openmp ALIAS cdbcm_openmp)
+  target_link_libraries(cdbcm_openmp INTERFACE cdbcm OpenMP::OpenMP_CXX)
+endif()
 file(GLOB_RECURSE CDBCM_PUBLIC_HEADERS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/cdbcm/*.hpp")
 target_sources(cdbcm INTERFACE
   FILE_SET HEADERS BASE_DIRS "${PROJECT_SOURCE_DIR}/include" FILES ${CDBCM_PUBLIC_HEADERS})
@@ -54,4 +64,7 @@ if(CDBCM_BUILD_EXAMPLES)
 endif()
 if(CDBCM_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+if(PROJECT_IS_TOP_LEVEL)
+  include(cmake/cdbcm_docs.cmake)
 endif()

@@ -9,6 +9,7 @@ packages=(
   doctest-dev libbenchmark-dev         # tests and benchmarks
   nlohmann-json3-dev                   # config and manifest files of the programs
   python3 python3-numpy python3-scipy python3-matplotlib  # plots and independent checks
+  doxygen libjs-mathjax                # API reference (docs/Doxyfile.in), checked by the tests
 )
 
 missing=()

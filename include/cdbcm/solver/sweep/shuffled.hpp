@@ -7,11 +7,15 @@
 
 namespace cdbcm::solver::sweep {
 
+/// A fresh seeded random permutation before every sweep, the default (models SweepOrder).
 struct shuffled {
+  /// Requirement (2) of SweepOrder.
   static constexpr std::string_view name = "shuffled";
 
+  /// Requirement (3): the step's permutations all come from this seed.
   void begin_step(std::uint64_t seed) { generator_.reseed(seed); }
 
+  /// Requirement (4): a Fisher-Yates shuffle of indices.
   void arrange(std::span<std::uint32_t> indices, int) {
     // Fisher-Yates with our own bounded generator, identical on every platform.
     for (std::size_t k = indices.size(); k > 1; --k) {
