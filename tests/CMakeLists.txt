@@ -24,6 +24,12 @@ foreach(module IN LISTS CDBCM_TEST_MODULES)
   doctest_discover_tests(${target} TEST_PREFIX "${module}/" PROPERTIES LABELS ${module})
 endforeach()
 
+# The solver tests run the parallel sweep order on 1 and 2 OpenMP threads when OpenMP is found;
+# every other test binary builds without it, which keeps the serial build path checked.
+if(TARGET cdbcm_test_solver AND TARGET cdbcm::openmp)
+  target_link_libraries(cdbcm_test_solver PRIVATE cdbcm::openmp)
+endif()
+
 # The mill program's config layer (apps/cdbcm-mill) is tested here; it reads JSON.
 if(TARGET cdbcm_test_mill_app)
   find_package(nlohmann_json 3 REQUIRED)
@@ -56,6 +62,20 @@ if(CDBCM_BUILD_APPS)
   set_tests_properties(fc2d/unreadable_file_fails PROPERTIES WILL_FAIL TRUE LABELS fc2d)
   add_test(NAME fc2d/help COMMAND cdbcm-fc2d --help)
   set_tests_properties(fc2d/help PROPERTIES PASS_REGULAR_EXPRESSION "usage: cdbcm-fc2d" LABELS fc2d)
+  # tools/compare_siconos.py (side by side with Siconos' NSGS, docs/performance.md) on a
+  # 2x2-block file and a CSparse one (converted for Siconos), 1 repetition. Only where
+  # /usr/bin/python3 imports siconos (Debian's python3-siconos: scripts/install-deps.sh
+  # --comparisons); CI does not install it.
+  execute_process(COMMAND /usr/bin/python3 -c "import siconos.numerics"
+                  RESULT_VARIABLE CDBCM_SICONOS_IMPORT OUTPUT_QUIET ERROR_QUIET)
+  if(CDBCM_SICONOS_IMPORT EQUAL 0 AND EXISTS "${CDBCM_FC2D_CHECKER}")
+    add_test(NAME fc2d/compare_siconos
+             COMMAND /usr/bin/python3 "${PROJECT_SOURCE_DIR}/tools/check_compare_siconos.py" $<TARGET_FILE:cdbcm-fc2d>
+                     "${CMAKE_CURRENT_BINARY_DIR}/compare_siconos"
+                     "${PROJECT_SOURCE_DIR}/tests/data/fc2d/FrictionContactProblem00071.dat"
+                     "${PROJECT_SOURCE_DIR}/tests/data/fc2d/fc2d_granularflowonwall_00667_00000.dat")
+    set_tests_properties(fc2d/compare_siconos PROPERTIES LABELS fc2d TIMEOUT 60)
+  endif()
 endif()
 
 # The mill program end to end: a short run whose outputs are checked against docs/mill.md by
@@ -176,7 +196,8 @@ set(cdbcm_ct_cases
   "law_solve_local_wrong_type|SimulatorConfig@@ContactLaw@@'law.solve_local\\(p, s\\)' does not satisfy return-type-requirement"
   "restitution_shift_wrong_argument|SimulatorConfig@@RestitutionRule@@'rule.shift\\(u_minus\\)' is invalid"
   "sweep_missing_arrange|SimulatorConfig@@SweepOrder@@'order.arrange\\(indices, sweep\\)' is invalid"
-  "tessellation_missing_validate|bad_generator must model TessellationGenerator@@'gen.validate\\(\\)' is invalid")
+  "tessellation_missing_validate|bad_generator must model TessellationGenerator@@'gen.validate\\(\\)' is invalid"
+  "bonding_law_missing_plastic_displacement|BondingLaw@@'L::plastic_displacement\\(s\\)' is invalid")
 foreach(cdbcm_ct_case IN LISTS cdbcm_ct_cases)
   string(FIND "${cdbcm_ct_case}" "|" cdbcm_ct_bar)
   string(SUBSTRING "${cdbcm_ct_case}" 0 ${cdbcm_ct_bar} cdbcm_ct_name)
