@@ -1,7 +1,27 @@
 #!/usr/bin/env bash
 # Installs the Debian packages cdbcm needs, skipping those already present.
 # apt-get update runs only when something is missing. Needs root (or sudo).
+#
+#   scripts/install-deps.sh                 what the build, the tests and CI need
+#   scripts/install-deps.sh --comparisons   also the other engines that docs/performance.md
+#                                           compares against: python3-siconos (for
+#                                           tools/compare_siconos.py) and libbox2d-dev
 set -euo pipefail
+
+comparisons=0
+for arg in "$@"; do
+  case "$arg" in
+    --comparisons) comparisons=1 ;;
+    -h | --help)
+      sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'
+      exit 0
+      ;;
+    *)
+      echo "install-deps: unknown option '$arg' (see --help)" >&2
+      exit 2
+      ;;
+  esac
+done
 
 packages=(
   g++ cmake make                       # toolchain
@@ -11,6 +31,9 @@ packages=(
   python3 python3-numpy python3-scipy python3-matplotlib  # plots and independent checks
   doxygen libjs-mathjax                # API reference (docs/Doxyfile.in), checked by the tests
 )
+if [ "$comparisons" -eq 1 ]; then
+  packages+=(python3-siconos libbox2d-dev)  # opt-in: the comparisons of docs/performance.md
+fi
 
 missing=()
 for p in "${packages[@]}"; do
