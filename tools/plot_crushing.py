@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Figures of a 04_crush_one_particle run.
+"""Figures of a 03_crush_one_particle run.
 
 Usage: plot_crushing.py RUN_DIR [--dpi N]
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Figures of a 03_drum_flow run: the last snapshot of the drum and the dynamic angle over time.
+"""Figures of a 08_drum_flow run: the last snapshot of the drum and the dynamic angle over time.
 
-Usage: plot_drum_flow.py RUN_DIR   (writes RUN_DIR/snapshot.png and RUN_DIR/angle.png)
+Usage: plot_drum_flow.py RUN_DIR   (writes RUN_DIR/snapshot.png, RUN_DIR/angle.png and
+                                    RUN_DIR/drum_flow.png, the two side by side)
 """
 import csv
 import glob
@@ -21,7 +22,7 @@ def read_rows(path):
         return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
-def main(run_dir):
+def draw_snapshot(fig, ax, run_dir):
     shapes = {}
     kinds = {}
     for row in read_rows(os.path.join(run_dir, "shapes.csv")):
@@ -38,7 +39,6 @@ def main(run_dir):
         polys.append([(x + c * px - s * py, y + s * px + c * py) for px, py in shapes[b]])
         speed = math.hypot(float(row["vx"]), float(row["vy"]))
         colours.append(speed)
-    fig, ax = plt.subplots(figsize=(6, 6))
     coll = PolyCollection(polys, array=colours, cmap="viridis", edgecolors="k", linewidths=0.2)
     ax.add_collection(coll)
     fig.colorbar(coll, ax=ax, label="speed (m/s)", shrink=0.8)
@@ -47,18 +47,37 @@ def main(run_dir):
     ax.set_ylim(-0.08, 0.08)
     ax.set_aspect("equal")
     ax.set_title(f"drum at the last snapshot ({os.path.basename(snapshots[-1])})")
-    fig.savefig(os.path.join(run_dir, "snapshot.png"), dpi=150, bbox_inches="tight")
 
+
+def draw_angle(ax, run_dir):
     series = read_rows(os.path.join(run_dir, "timeseries.csv"))
     rev = [float(r["revolutions"]) for r in series]
     angle = [float(r["dynamic_angle_degrees"]) for r in series]
-    fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot(rev, angle)
     ax.set_xlabel("drum revolutions")
     ax.set_ylabel("free-surface angle (degrees)")
     ax.grid(alpha=0.3)
+
+
+def main(run_dir):
+    fig, ax = plt.subplots(figsize=(6, 6))
+    draw_snapshot(fig, ax, run_dir)
+    fig.savefig(os.path.join(run_dir, "snapshot.png"), dpi=150, bbox_inches="tight")
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    draw_angle(ax, run_dir)
     fig.savefig(os.path.join(run_dir, "angle.png"), dpi=150, bbox_inches="tight")
-    print(f"wrote {run_dir}/snapshot.png and {run_dir}/angle.png")
+    plt.close(fig)
+
+    fig, (ax_s, ax_a) = plt.subplots(1, 2, figsize=(12, 4.8), gridspec_kw={"width_ratios": [1, 1.2]})
+    draw_snapshot(fig, ax_s, run_dir)
+    draw_angle(ax_a, run_dir)
+    ax_a.set_title("free-surface angle (major axis of the bed)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "drum_flow.png"), dpi=100, bbox_inches="tight")
+    plt.close(fig)
+    print(f"wrote {run_dir}/snapshot.png, {run_dir}/angle.png and {run_dir}/drum_flow.png (both side by side)")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-// 04_crush_one_particle: diametral compression of one Bonded Cell Method particle (a pentagon, or a
+// 03_crush_one_particle: diametral compression of one Bonded Cell Method particle (a pentagon, or a
 // 32-gon standing for a disk) between two flat platens closing at a constant speed
 // (scenarios/cdbcm_scenarios/crushing.hpp; physics.md validation case 14). The strength is the
 // largest platen force before the particle first splits in two or more fragments. Outputs in
@@ -30,7 +30,7 @@
 namespace {
 
 constexpr const char* usage_text =
-    "usage: 04_crush_one_particle [options]\n"
+    "usage: 03_crush_one_particle [options]\n"
     "  --sides N          sides of the particle: 5 (pentagon, default) or 32 (a disk); any N >= 3\n"
     "  --diameter D       circumscribed diameter (m), default 2.5e-3\n"
     "  --d-cell L         mean cell size (m), default 5e-4\n"
@@ -49,7 +49,7 @@ constexpr const char* usage_text =
     "  --help             this text\n";
 
 [[noreturn]] void bad_option(const std::string& option, const std::string& why) {
-  std::fprintf(stderr, "04_crush_one_particle: %s: %s\n(run with --help for the options)\n", option.c_str(),
+  std::fprintf(stderr, "03_crush_one_particle: %s: %s\n(run with --help for the options)\n", option.c_str(),
                why.c_str());
   std::exit(2);
 }
@@ -369,7 +369,7 @@ int main(int argc, char** argv) {
       });
     }
 
-    std::string j = "{\n  \"program\": \"04_crush_one_particle\",\n";
+    std::string j = "{\n  \"program\": \"03_crush_one_particle\",\n";
     j += spec_json(o.spec) + ",\n";
     j += run_json(o.spec, first);
     if (o.seeds > 1) {
@@ -419,10 +419,10 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(total_unconverged), bar.elapsed_seconds(),
                 o.output_dir.c_str());
   } catch (const cdbcm::input_error& e) {
-    std::fprintf(stderr, "04_crush_one_particle: invalid input: %s\n", e.what());
+    std::fprintf(stderr, "03_crush_one_particle: invalid input: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "04_crush_one_particle: %s\n", e.what());
+    std::fprintf(stderr, "03_crush_one_particle: %s\n", e.what());
     return 1;
   }
 }

@@ -4,9 +4,15 @@
 // successive bounces fall by e_n^2, so the measured coefficient of bounce k is
 // sqrt(apex_k / apex_(k-1)). docs/howto/write-a-restitution-rule.md quotes the code between the
 // "tutorial:" markers.
+// Outputs in OUT_DIR (default out/06_custom_restitution):
+//   bounces.csv  rule, e_n, bounce, apex height, measured e of the single square
+//   column.csv   rule, e_n, time, energy over the initial energy of the column of squares
+// Usage: 06_custom_restitution [OUT_DIR]
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string_view>
 #include <vector>
 
@@ -80,14 +86,14 @@ std::vector<double> apexes(const typename Config::restitution& rule) {
 /// the column are active while already separating (u_n- > 0), where the two rules differ.
 /// Returns the largest and the final energy (kinetic + potential) over the initial one after 1 s,
 /// and the number of active separating points with a compressive impulse (step_report) summed
-/// over the steps.
+/// over the steps. Appends the energy ratio every 10 steps to `csv` as rows "rule,e_n,time,ratio".
 struct column_result {
   double most = 1, last = 1;
   long separating = 0;
 };
 
 template <class Config>
-column_result column_energy(const typename Config::restitution& rule, int count) {
+column_result column_energy(const typename Config::restitution& rule, int count, std::ofstream& csv) {
   cdbcm::simulation_parameters params;
   params.time_step = 1e-4;
   params.solver.tolerance = 1e-10;
@@ -105,39 +111,54 @@ column_result column_energy(const typename Config::restitution& rule, int count)
   column_result out;
   for (int k = 0; k < 10000; ++k) {
     out.separating += sim.step().separating_points;
-    out.most = std::max(out.most, (sim.kinetic_energy() + sim.potential_energy()) / e0);
+    const double ratio = (sim.kinetic_energy() + sim.potential_energy()) / e0;
+    out.most = std::max(out.most, ratio);
+    if (k % 10 == 9)
+      csv << Config::restitution::name << ',' << rule.e_n << ',' << sim.time() << ',' << ratio << '\n';
   }
   out.last = (sim.kinetic_energy() + sim.potential_energy()) / e0;
   return out;
 }
 
-void print_row(const char* rule, double e_n, const std::vector<double>& h) {
+/// One row of the table, and one line of bounces.csv per bounce.
+void print_row(const char* rule, double e_n, const std::vector<double>& h, std::ofstream& csv) {
   std::printf("%-14s %4.2f ", rule, e_n);
   for (std::size_t k = 1; k < 5; ++k) {
-    if (k < h.size() && h[k - 1] > 0)
+    if (k < h.size() && h[k - 1] > 0) {
       std::printf(" %7.4f", std::sqrt(h[k] / h[k - 1]));
-    else
+      csv << rule << ',' << e_n << ',' << k << ',' << h[k] << ',' << std::sqrt(h[k] / h[k - 1]) << '\n';
+    } else {
       std::printf(" %7s", "-");
+    }
   }
   std::printf("\n");
 }
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const std::filesystem::path out = argc > 1 ? argv[1] : "out/06_custom_restitution";
+  std::filesystem::create_directories(out);
+  std::ofstream bounces(out / "bounces.csv"), column(out / "column.csv");
+  bounces.precision(9);
+  column.precision(9);
+  bounces << "rule,e_n,bounce,apex_m,measured_e\n";
+  column << "rule,e_n,time,energy_ratio\n";
   std::printf(
       "square of side 0.01 m dropped from 0.05 m, h = 1e-4 s; measured e = sqrt(apex_k / apex_k-1)\n");
   std::printf("%-14s %4s  %7s %7s %7s %7s\n", "rule", "e_n", "bounce1", "bounce2", "bounce3", "bounce4");
   for (const double e : {0.3, 0.5, 0.8, 1.0}) {
-    print_row("weighted_mean", e, apexes<cdbcm::default_config>(cdbcm::restitution::weighted_mean{e, 0}));
-    print_row("impact_newton", e, apexes<impact_config>(impact_newton{e, 0}));
+    print_row("weighted_mean", e, apexes<cdbcm::default_config>(cdbcm::restitution::weighted_mean{e, 0}),
+              bounces);
+    print_row("impact_newton", e, apexes<impact_config>(impact_newton{e, 0}), bounces);
   }
   std::printf("\ncolumn of 4 squares, 1 mm apart, dropped from 0.05 m: energy / initial energy over 1 s\n");
   std::printf("%-14s %4s  %7s %7s %10s\n", "rule", "e_n", "max", "final", "separating");
   for (const double e : {0.5, 1.0}) {
-    const auto w = column_energy<cdbcm::default_config>(cdbcm::restitution::weighted_mean{e, 0}, 4);
+    const auto w = column_energy<cdbcm::default_config>(cdbcm::restitution::weighted_mean{e, 0}, 4, column);
     std::printf("%-14s %4.2f  %7.4f %7.4f %10ld\n", "weighted_mean", e, w.most, w.last, w.separating);
-    const auto i = column_energy<impact_config>(impact_newton{e, 0}, 4);
+    const auto i = column_energy<impact_config>(impact_newton{e, 0}, 4, column);
     std::printf("%-14s %4.2f  %7.4f %7.4f %10ld\n", "impact_newton", e, i.most, i.last, i.separating);
   }
+  std::printf("\nwrote %s and %s\n", (out / "bounces.csv").c_str(), (out / "column.csv").c_str());
 }

@@ -5,11 +5,17 @@
 // drum at 50 rpm for 0.5 s. The table gives the nonlinear Gauss-Seidel sweeps per step and the
 // steps that hit the cap. docs/howto/write-a-sweep-order.md quotes the code between the
 // "tutorial:" markers.
+// Output in OUT_DIR (default out/07_custom_sweep): sweeps.csv, one row per order and step:
+// order, step, time, sweeps (NLGS iterations of the step), converged (0 when it hit the cap).
+// Usage: 07_custom_sweep [OUT_DIR]
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include "cdbcm/config.hpp"
@@ -60,7 +66,7 @@ struct sweep_config : cdbcm::default_config {
 namespace {
 
 template <class Order>
-void run(double duration) {
+void run(double duration, std::ofstream& csv) {
   using config = sweep_config<Order>;
   const cdbcm::simulation_parameters params = cdbcm::scenarios::drum_flow_parameters();
   cdbcm::simulation<config> sim(params, cdbcm::laws::signorini_coulomb{.mu = 0.4});
@@ -77,6 +83,8 @@ void run(double duration) {
     if (k >= steps / 2) late_sweeps += r.solve.iterations;
     most = std::max(most, r.solve.iterations);
     if (!r.solve.converged) ++capped;
+    csv << Order::name << ',' << k << ',' << sim.time() << ',' << r.solve.iterations << ','
+        << (r.solve.converged ? 1 : 0) << '\n';
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("| %-13s | %6.1f | %6.1f | %4d | %5ld | %5.1f |\n", std::string(Order::name).c_str(),
@@ -87,16 +95,21 @@ void run(double duration) {
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  const std::filesystem::path out = argc > 1 ? argv[1] : "out/07_custom_sweep";
+  std::filesystem::create_directories(out);
+  std::ofstream csv(out / "sweeps.csv");
+  csv << "order,step,time,sweeps,converged\n";
   const double duration = 0.5;  // s: the charge is lifted and starts to cascade
   std::printf(
       "150 pentagons in the 0.15 m drum at 50 rpm, %.2g s (h = 5e-4 s, tolerance 1e-4, cap 200 sweeps)\n\n",
       duration);
   std::printf("| order         | sweeps/step | 2nd half | max | capped | wall s |\n");
   std::printf("|---|---|---|---|---|---|\n");
-  run<cdbcm::solver::sweep::shuffled>(duration);
-  run<shuffled_once>(duration);
-  run<cdbcm::solver::sweep::forward>(duration);
-  run<reverse>(duration);
-  run<cdbcm::solver::sweep::alternating>(duration);
+  run<cdbcm::solver::sweep::shuffled>(duration, csv);
+  run<shuffled_once>(duration, csv);
+  run<cdbcm::solver::sweep::forward>(duration, csv);
+  run<reverse>(duration, csv);
+  run<cdbcm::solver::sweep::alternating>(duration, csv);
+  std::printf("\nwrote %s\n", (out / "sweeps.csv").c_str());
 }

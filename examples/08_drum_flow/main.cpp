@@ -1,10 +1,10 @@
-// 03_drum_flow: unbreakable pentagons (2-3 mm) in the paper's drum (15 cm, 50 rpm, mu = 0.4).
+// 08_drum_flow: unbreakable pentagons (2-3 mm) in the paper's drum (15 cm, 50 rpm, mu = 0.4).
 // The charge is lifted by wall friction and settles into a cascading flow; the dynamic angle of
 // its free surface is measured from the major axis of the bed. Outputs in OUT_DIR:
 //   timeseries.csv  time, revolutions, dynamic angle, kinetic energy, contacts, solver iterations
 //   shapes.csv      body, vertex, local x, local y (body frame)
 //   bodies_NNN.csv  body, x, y, angle, vx, vy, omega at each snapshot
-// Usage: 03_drum_flow [--particles N] [--revolutions R] [--balls N] [--time-step H] [--wall-mu MU]
+// Usage: 08_drum_flow [--particles N] [--revolutions R] [--balls N] [--time-step H] [--wall-mu MU]
 // [--output-dir DIR]
 #include <cmath>
 #include <cstdio>
@@ -36,12 +36,12 @@ void write_bodies(const std::filesystem::path& file, const cdbcm::body::body_sto
 int main(int argc, char** argv) {
   int particles = 300, balls = 0;
   double revolutions = 2, time_step = 5e-4, wall_mu = -1;
-  std::filesystem::path out = "out/03_drum_flow";
+  std::filesystem::path out = "out/08_drum_flow";
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     auto next = [&]() -> std::string {
       if (k + 1 >= argc) {
-        std::fprintf(stderr, "03_drum_flow: %s needs a value\n", a.c_str());
+        std::fprintf(stderr, "08_drum_flow: %s needs a value\n", a.c_str());
         std::exit(2);
       }
       return argv[++k];
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
       wall_mu = std::stod(next());
     else {
       std::fprintf(stderr,
-                   "usage: 03_drum_flow [--particles N] [--balls N] [--revolutions R] [--time-step H] "
+                   "usage: 08_drum_flow [--particles N] [--balls N] [--revolutions R] [--time-step H] "
                    "[--wall-mu MU] [--output-dir DIR]\n");
       return a == "--help" ? 0 : 2;
     }
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   const auto steps = static_cast<long>(std::lround(revolutions * period / params.time_step));
   const long samples = 200, snapshots = 20;
   std::ofstream series(out / "timeseries.csv");
-  series << "# 03_drum_flow: " << particles << " pentagons, " << balls
+  series << "# 08_drum_flow: " << particles << " pentagons, " << balls
          << " balls, drum 0.15 m at 50 rpm, h = " << params.time_step << " s\n";
   series << "time,revolutions,dynamic_angle_degrees,kinetic_energy,contacts,active_points,iterations,"
             "converged\n";
