@@ -3,6 +3,7 @@
 // With --solution-out it writes the impulses in the files' own order (normal then tangent per
 // contact), so that an independent checker can verify them.
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -12,6 +13,10 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "cdbcm/error.hpp"
 #include "cdbcm/io/fc2d_reader.hpp"
@@ -24,17 +29,20 @@
 namespace {
 
 constexpr std::string_view usage =
-    "usage: cdbcm-fc2d [--tolerance TOL] [--max-iterations N] [--check-every K]\n"
+    "usage: cdbcm-fc2d [--tolerance TOL] [--max-iterations N] [--check-every K] [--refresh-every M]\n"
     "                  [--relaxation OMEGA] [--sweep shuffled|forward|alternating]\n"
     "                  [--update rows|incremental] [--solution-out DIR] FILE...\n"
     "\n"
     "Solves each FC2D problem (u = W r + q with Signorini + Coulomb per contact) by nonlinear\n"
     "Gauss-Seidel and prints one row per file: name, contacts, iterations (sweeps), natural-map\n"
-    "error and seconds spent in the solver alone.\n"
+    "error and seconds spent in the solver alone (building the solver for the problem read, its\n"
+    "sweeps and error checks; reading the file and starting the process are not counted).\n"
     "\n"
     "  --tolerance TOL       natural-map error to reach, relative to |q| (default 1e-5)\n"
     "  --max-iterations N    sweep cap (default 10000)\n"
-    "  --check-every K       sweeps between two error evaluations (default 5)\n"
+    "  --check-every K       sweeps between two error evaluations (default 1)\n"
+    "  --refresh-every M     incremental update: most sweeps between two recomputations of\n"
+    "                        u = W r + q (default 50)\n"
     "  --relaxation OMEGA    over/under-relaxation in (0, 2) (default 1)\n"
     "  --sweep ORDER         contact order in each sweep (default shuffled, fixed seed)\n"
     "  --update MODE         rows: b_c from block row c; incremental: keep u = W r + q (default "
@@ -87,6 +95,8 @@ arguments parse_arguments(int argc, char** argv) {
       a.options.max_iterations = parse_int(arg, value());
     } else if (arg == "--check-every") {
       a.options.check_every = parse_int(arg, value());
+    } else if (arg == "--refresh-every") {
+      a.options.refresh_every = parse_int(arg, value());
     } else if (arg == "--relaxation") {
       a.options.relaxation = parse_double(arg, value());
     } else if (arg == "--sweep") {
@@ -137,6 +147,15 @@ void write_solution(const std::filesystem::path& path, const std::vector<cdbcm::
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+  // Keep freed heap memory in the process and serve large blocks from the heap too, so that
+  // the solver's buffers reuse the pages the reader has touched: by default glibc returns
+  // them (trim, and mmap for blocks over 128 KiB), and each page touched afresh is a page
+  // fault, about 15 us on the 2-core VM of docs/performance.md, 3 times the solve of the
+  // 667-contact file.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
   const arguments a = parse_arguments(argc, argv);
   if (!a.solution_out.empty()) {
     std::error_code ec;
@@ -151,10 +170,13 @@ int main(int argc, char** argv) {
   for (const auto& file : a.files) {
     try {
       const auto problem = cdbcm::io::read_fc2d(file);
+      // Timed around the solver's construction too (its buffers and the column-major copy of
+      // W), not only solve(): that is what a caller pays to go from a read problem to impulses.
+      const auto start = std::chrono::steady_clock::now();
       const auto result = solve(problem.problem, a);
-      std::printf("%-42s %8zu %10d %12.3e %12.6f%s\n", problem.name.c_str(), problem.problem.contacts(),
-                  result.iterations, result.error, result.solve_seconds,
-                  result.converged ? "" : "  NOT CONVERGED");
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::printf("%-42s %8zu %10d %12.3e %12.9f%s\n", problem.name.c_str(), problem.problem.contacts(),
+                  result.iterations, result.error, seconds, result.converged ? "" : "  NOT CONVERGED");
       std::fflush(stdout);
       if (!result.converged) {
         ++failures;

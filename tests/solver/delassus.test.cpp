@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "cdbcm/random.hpp"
@@ -67,6 +69,14 @@ TEST_SUITE("solver/delassus") {
     CHECK(C.block_count() == W.block_count());
     for (std::size_t c = 0; c < 20; ++c)
       for (std::size_t d = 0; d < 20; ++d) CHECK(C.block(d, c) == W.block(c, d));
+    // block() relies on sorted rows, and the local solves on the diagonal positions.
+    for (std::size_t d = 0; d < 20; ++d) {
+      CAPTURE(d);
+      for (std::uint32_t k = C.row_begin(d); k + 1 < C.row_end(d); ++k)
+        CHECK(C.columns()[k] < C.columns()[k + 1]);
+      CHECK(C.has_diagonal(d) == W.has_diagonal(d));
+      CHECK(C.diagonal(d) == W.diagonal(d));
+    }
   }
 
   TEST_CASE("problem validation names the offending field") {
@@ -80,8 +90,13 @@ TEST_SUITE("solver/delassus") {
     p.mu = {0.3, 0.3};
     CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("delassus_problem.mu"), input_error);
     p.mu = {0.3};
+    p.mu = {std::nan("")};
+    CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("delassus_problem.mu[0]"), input_error);
+    p.mu = {0.3};
     p.q = {{0, std::nan("")}};
     CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("delassus_problem.q[0].n"), input_error);
+    p.q = {{-std::numeric_limits<double>::infinity(), 0}};
+    CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("delassus_problem.q[0].t"), input_error);
     p.q = {{0, -1}};
     p.W = delassus_matrix::from_entries(1, {{0, 0, {1, 0, std::nan(""), 1}}});
     CHECK_THROWS_WITH_AS(p.validate(), doctest::Contains("delassus_problem.W block (0, 0)"), input_error);

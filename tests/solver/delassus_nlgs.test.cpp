@@ -177,6 +177,48 @@ TEST_SUITE("solver/delassus_nlgs") {
     CHECK(r.error == doctest::Approx(a.error).epsilon(1e-6));
   }
 
+  TEST_CASE_TEMPLATE(
+      "with the default check every sweep, solve() stops at the first sweep that reaches the "
+      "tolerance",
+      Order, sweep::forward, sweep::shuffled) {
+    // The check reads the kept u = W r + q; this replays the same sweeps with u recomputed
+    // from scratch after each one, and the stopping sweep and the error must be the same.
+    for (const char* name : {"FC2D_SliderCrankLagrangian00001", "FrictionContactProblem00071",
+                             "fc2d_granularflowonwall_02020_00213"}) {
+      CAPTURE(name);
+      const auto f = cdbcm::io::read_fc2d(data_dir / (std::string(name) + ".dat"));
+      const delassus_nlgs_options o;
+      REQUIRE(o.check_every == 1);
+      const auto result = solve_delassus_nlgs(f.problem, o, Order{});
+      REQUIRE(result.converged);
+      delassus_nlgs<Order> replay(f.problem, o);
+      replay.reset();
+      int first = 0;
+      double error = replay.residual().error();
+      while (!(error <= o.tolerance) && first < o.max_iterations) {
+        replay.sweep();
+        ++first;
+        error = replay.residual().error();
+      }
+      CHECK(result.iterations == first);
+      CHECK(result.error == doctest::Approx(error).epsilon(1e-9));
+    }
+  }
+
+  TEST_CASE("a fresh solver can sweep without reset(), and a solved start needs no sweep") {
+    const auto f = cdbcm::io::read_fc2d(data_dir / "FrictionContactProblem00071.dat");
+    delassus_nlgs<sweep::forward> s(f.problem);
+    s.sweep();  // makes the column-major copy itself
+    CHECK(s.sweeps() == 1);
+    CHECK(std::isfinite(s.residual().error()));
+    // |q| ~ 4e-18: r = 0 already has an absolute error far below 1e-5.
+    const auto rest = cdbcm::io::read_fc2d(data_dir / "fc2d_granularflowonwall_00667_00000.dat");
+    const auto result = solve_delassus_nlgs(rest.problem);
+    CHECK(result.converged);
+    CHECK(result.iterations == 0);
+    CHECK(result.error == natural_map_error(rest.problem, result.r));
+  }
+
   TEST_CASE("a warm start at the solution costs no sweep") {
     const auto f = cdbcm::io::read_fc2d(data_dir / "FrictionContactProblem00071.dat");
     const auto cold = solve_delassus_nlgs(f.problem);
@@ -236,6 +278,30 @@ TEST_SUITE("solver/delassus_nlgs") {
     }
   }
 
+  TEST_CASE("solve() allocates its result only, and the column copy only when a second sweep is needed") {
+    const auto count = [](auto&& f) {
+      const long before = allocations.load();
+      f();
+      return allocations.load() - before;
+    };
+    // One sweep solves FrictionContactProblem00374 (28 contacts, dense W): done from the rows.
+    const auto one = cdbcm::io::read_fc2d(data_dir / "FrictionContactProblem00374.dat");
+    delassus_nlgs<sweep::forward> a(one.problem);
+    delassus_nlgs_result ra;
+    CHECK(count([&] { ra = a.solve(); }) == 1);  // the vector of impulses returned
+    REQUIRE(ra.converged);
+    CHECK(ra.iterations == 1);
+    CHECK(count([&] { a.sweep(); }) > 0);  // the copy is made only now
+    // 31 sweeps on FrictionContactProblem00071: the first solve makes the copy, later ones not.
+    const auto many = cdbcm::io::read_fc2d(data_dir / "FrictionContactProblem00071.dat");
+    delassus_nlgs<sweep::forward> b(many.problem);
+    delassus_nlgs_result rb;
+    CHECK(count([&] { rb = b.solve(); }) > 1);
+    REQUIRE(rb.iterations > 1);
+    CHECK(count([&] { rb = b.solve(); }) == 1);
+    CHECK(rb.converged);
+  }
+
   TEST_CASE("bad options and ill-posed problems are input errors naming the field") {
     delassus_problem p;
     p.W = delassus_matrix::from_entries(2, {{0, 0, {1, 0, 0, 1}}, {0, 1, {0.1, 0, 0, 0.1}}});
@@ -252,6 +318,8 @@ TEST_SUITE("solver/delassus_nlgs") {
       const delassus_nlgs<> solver(p, o);
     };
     CHECK_THROWS_WITH_AS(build([](auto& o) { o.check_every = 0; }), doctest::Contains("check_every"),
+                         input_error);
+    CHECK_THROWS_WITH_AS(build([](auto& o) { o.refresh_every = 0; }), doctest::Contains("refresh_every"),
                          input_error);
     CHECK_THROWS_WITH_AS(build([](auto& o) { o.relaxation = 2; }), doctest::Contains("relaxation"),
                          input_error);

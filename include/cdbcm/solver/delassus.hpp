@@ -139,12 +139,26 @@ class delassus_matrix {
   /// layout an impulse-increment update u += W_{.d} dr_d walks. Rows of the result index
   /// the columns of *this and hold the *untransposed* blocks W_cd.
   delassus_matrix column_major() const {
-    std::vector<block_entry> entries;
-    entries.reserve(block_.size());
-    for (std::uint32_t c = 0; c < contacts(); ++c)
-      for (std::uint32_t k = row_start_[c]; k < row_start_[c + 1]; ++k)
-        entries.push_back({column_[k], c, block_[k]});
-    return from_entries(contacts(), std::move(entries));
+    // A counting sort by column: the rows are walked in order, so each column's blocks come
+    // out sorted by row with no comparison sort (through from_entries' stable_sort this copy
+    // took 37 us instead of 5 on the 667-contact FC2D file, whose solve is 0 sweeps).
+    delassus_matrix m;
+    const std::size_t n = contacts();
+    m.row_start_.assign(n + 1, 0);
+    m.diagonal_.assign(n, no_block);
+    m.column_.resize(block_.size());
+    m.block_.resize(block_.size());
+    for (const std::uint32_t d : column_) ++m.row_start_[d + 1];
+    for (std::size_t d = 0; d < n; ++d) m.row_start_[d + 1] += m.row_start_[d];
+    std::vector<std::uint32_t> next(m.row_start_.begin(), m.row_start_.end() - 1);
+    for (std::uint32_t c = 0; c < n; ++c)
+      for (std::uint32_t k = row_start_[c]; k < row_start_[c + 1]; ++k) {
+        const std::uint32_t d = column_[k], slot = next[d]++;
+        m.column_[slot] = c;
+        m.block_[slot] = block_[k];
+        if (c == d) m.diagonal_[d] = slot;
+      }
+    return m;
   }
 
  private:
@@ -172,8 +186,8 @@ struct delassus_problem {
     if (mu.size() != W.contacts())
       throw input_error("delassus_problem.mu", "has " + std::to_string(mu.size()) + " contacts, W has " +
                                                    std::to_string(W.contacts()));
-    // The field names are built only for a value that fails: building three strings per
-    // contact cost more than a whole solve of the 667-contact FC2D file.
+    // The field names are built only for a value that fails: three strings per contact cost
+    // 32 us on the 667-contact FC2D file, ten times the rest of this validation.
     for (std::size_t c = 0; c < q.size(); ++c) {
       if (!std::isfinite(q[c].t)) require_finite("delassus_problem.q[" + std::to_string(c) + "].t", q[c].t);
       if (!std::isfinite(q[c].n)) require_finite("delassus_problem.q[" + std::to_string(c) + "].n", q[c].n);

@@ -5,7 +5,13 @@
 //     r_c <- omega LocalSolve(W_cc, b_c, mu_c) + (1 - omega) r_c
 // with the exact 2x2 Signorini-Coulomb solve of laws/coulomb_local_solver.hpp. Convergence is
 // judged by the natural-map error itself (solver/natural_map_error.hpp), evaluated before the
-// first sweep and then every check_every sweeps; each evaluation costs one product W r.
+// first sweep and then every check_every sweeps (default: every sweep, so that the solver stops
+// at the first sweep that reaches the tolerance). With the incremental update the evaluation
+// reads the kept u = W r + q and costs O(contacts), no product; u is recomputed from W, r and q
+// (one product, the exact error) whenever that estimate reaches the tolerance, at the sweep cap
+// and at least every refresh_every sweeps, so that the reported error, and the decision to
+// stop, always come from the recomputed u, and the round-off drift of the kept u stays
+// bounded. With row_recompute each evaluation is one product W r.
 //
 // A diagonal block that is not exactly symmetric (round-off in recorded problems) is split as
 // W_cc = S_cc + A_cc with S symmetric: the local solver sees S, and A_cc r_c (with the impulse
@@ -16,8 +22,8 @@
 //   row_recompute: b_c from block row c of W at each visit (reads the row, writes r_c);
 //   incremental:   keeps u = W r + q and, after each visit, u += W_{.c} dr_c (walks block
 //                  column c of a column-major copy of W).
-// incremental is the default: on fc2d_granularflowonwall_02020_00213 a sweep costs 9.5 vs
-// 12.1 ns per contact visit in forward order and 21 vs 24 ns shuffled (CPU time,
+// incremental is the default: on fc2d_granularflowonwall_02020_00213 a sweep costs 5.5 vs
+// 7.5 ns per contact visit in forward order and 20 vs 23 ns shuffled (CPU time,
 // benchmarks/solver/fc2d_nlgs.bench.cpp), because an open contact whose impulse stays zero
 // costs no update at all and u_c is read in place instead of gathering every r_d of the row.
 // Nothing is allocated once the solver is built.
@@ -50,8 +56,9 @@ enum class velocity_update : std::uint8_t {
 struct delassus_nlgs_options {
   double tolerance = 1e-5;     ///< natural-map error to reach (relative to |q|, dimensionless)
   int max_iterations = 10000;  ///< sweep cap
-  int check_every = 5;         ///< sweeps between two error evaluations (each costs about 0.3 sweep)
-  double relaxation = 1.0;     ///< omega in (0, 2); 1 is plain Gauss-Seidel
+  int check_every = 1;      ///< sweeps between two error evaluations (O(contacts) each, incremental update)
+  int refresh_every = 50;   ///< incremental update: most sweeps between two recomputations of u = W r + q
+  double relaxation = 1.0;  ///< omega in (0, 2); 1 is plain Gauss-Seidel
   std::uint64_t seed = 0x2C0FFEE5EEDull;  ///< handed to SweepOrder::begin_step (the shuffled permutations)
   velocity_update update = velocity_update::incremental;
 
@@ -63,6 +70,9 @@ struct delassus_nlgs_options {
     if (check_every < 1)
       throw input_error("delassus_nlgs_options.check_every",
                         "must be >= 1, got " + std::to_string(check_every));
+    if (refresh_every < 1)
+      throw input_error("delassus_nlgs_options.refresh_every",
+                        "must be >= 1, got " + std::to_string(refresh_every));
     require_finite("delassus_nlgs_options.relaxation", relaxation);
     if (!(relaxation > 0 && relaxation < 2))
       throw input_error("delassus_nlgs_options.relaxation",
@@ -79,7 +89,11 @@ struct delassus_nlgs_result {
 };
 
 /// NLGS solver bound to one problem (which must outlive it). Construction validates the
-/// problem and allocates every buffer; solve(), sweep() and residual() allocate nothing.
+/// problem and allocates every buffer but the column-major copy of W that the incremental
+/// update walks: that copy is made by reset() or by the first call of sweep(), and solve()
+/// makes its first sweep from the rows of W, so that a problem that the starting impulses
+/// (r = 0 for a packing at rest, or all contacts opening) or a single sweep solve costs no
+/// copy. Once it exists, solve(), sweep() and residual() allocate nothing.
 template <sweep::SweepOrder Order = sweep::shuffled>
 class delassus_nlgs {
  public:
@@ -103,7 +117,6 @@ class delassus_nlgs {
                               cdbcm::detail::format_value(w.nn) + ")");
       local_[c] = {w.tt, tn, w.nn};
     }
-    if (options_.update == velocity_update::incremental) by_column_ = problem_.W.column_major();
     r_.assign(nc, {});
     u_.assign(nc, {});
     visit_.resize(nc);
@@ -112,22 +125,13 @@ class delassus_nlgs {
 
   /// Sets the starting impulses (zero if empty) and restarts the sweep order from the seed.
   void reset(std::span<const laws::impulse2> warm_start = {}) {
-    if (!warm_start.empty() && warm_start.size() != r_.size())
-      throw input_error("delassus_nlgs.warm_start", "has " + std::to_string(warm_start.size()) +
-                                                        " contacts, the problem has " +
-                                                        std::to_string(r_.size()));
-    if (warm_start.empty())
-      std::fill(r_.begin(), r_.end(), laws::impulse2{});
-    else
-      std::copy(warm_start.begin(), warm_start.end(), r_.begin());
-    std::iota(visit_.begin(), visit_.end(), std::uint32_t{0});
-    order_.begin_step(options_.seed);
-    sweeps_ = 0;
-    if (options_.update == velocity_update::incremental) problem_.W.multiply_add(r_, problem_.q, u_);
+    restart(warm_start);
+    make_column_copy();
   }
 
   /// One sweep over every contact.
   void sweep() {
+    make_column_copy();  // no-op once made
     order_.arrange(visit_, sweeps_);
     if (options_.update == velocity_update::incremental)
       sweep_incremental();
@@ -146,14 +150,41 @@ class delassus_nlgs {
   /// max_iterations sweeps are done.
   delassus_nlgs_result solve(std::span<const laws::impulse2> warm_start = {}) {
     const auto start = std::chrono::steady_clock::now();
-    reset(warm_start);
+    restart(warm_start);
     delassus_nlgs_result out;
-    out.error = residual().error();
+    const bool kept_u = options_.update == velocity_update::incremental;
+    // After restart() the kept u is exact (q itself, or a fresh product for a warm start).
+    out.error = kept_u ? natural_map(r_, u_, problem_.mu, q_norm_).error() : residual().error();
+    // The estimate from the kept u is compared as a sum of squares, sum_c |e_c|^2 against
+    // (tolerance |q|)^2: no square root and division per check (a quarter of the time of a
+    // 2-contact solve). The margin 1e-6 keeps the round-off of the kept u from hiding a sweep
+    // that the exact error accepts; an estimate inside it only costs one exact evaluation.
+    const double scale = q_norm_ > natural_map_absolute_below ? q_norm_ : 1.0;
+    const double accept_squared = (options_.tolerance * scale) * (options_.tolerance * scale) * (1 + 1e-6);
+    int refreshed_at = 0;
+    if (kept_u && !column_copy_made_ && !(out.error <= options_.tolerance) && std::isfinite(out.error) &&
+        sweeps_ < options_.max_iterations) {
+      // The first sweep reads b_c from the rows of W (same iterate as the incremental update),
+      // and the exact check after it refreshes u: a problem that one sweep solves then needs
+      // no column-major copy, which costs more than the sweep itself on a small dense W
+      // (mostly the first touch of the copy's memory).
+      order_.arrange(visit_, sweeps_);
+      sweep_rows();
+      ++sweeps_;
+      out.error = residual().error();
+      refreshed_at = sweeps_;
+    }
     while (!(out.error <= options_.tolerance) && std::isfinite(out.error) &&
            sweeps_ < options_.max_iterations) {
       const int block = std::min(options_.check_every, options_.max_iterations - sweeps_);
       for (int k = 0; k < block; ++k) sweep();
+      // out.error keeps the last exact value (> tolerance) while the estimate says "not yet";
+      // a NaN estimate fails the comparison and goes to the exact evaluation too.
+      if (kept_u && sweeps_ < options_.max_iterations && sweeps_ - refreshed_at < options_.refresh_every &&
+          kept_squared_error() > accept_squared)
+        continue;
       out.error = residual().error();
+      refreshed_at = sweeps_;
     }
     out.converged = out.error <= options_.tolerance;
     out.iterations = sweeps_;
@@ -170,6 +201,41 @@ class delassus_nlgs {
   struct symmetric_block {
     double tt, tn, nn;
   };
+
+  // reset() without the column copy: solve() needs no copy when the start is already a solution.
+  void restart(std::span<const laws::impulse2> warm_start) {
+    if (!warm_start.empty() && warm_start.size() != r_.size())
+      throw input_error("delassus_nlgs.warm_start", "has " + std::to_string(warm_start.size()) +
+                                                        " contacts, the problem has " +
+                                                        std::to_string(r_.size()));
+    if (warm_start.empty())
+      std::fill(r_.begin(), r_.end(), laws::impulse2{});
+    else
+      std::copy(warm_start.begin(), warm_start.end(), r_.begin());
+    std::iota(visit_.begin(), visit_.end(), std::uint32_t{0});
+    order_.begin_step(options_.seed);
+    sweeps_ = 0;
+    if (options_.update == velocity_update::incremental) {
+      if (warm_start.empty())
+        std::copy(problem_.q.begin(), problem_.q.end(), u_.begin());  // W 0 + q, exactly
+      else
+        problem_.W.multiply_add(r_, problem_.q, u_);
+    }
+  }
+
+  // sum_c |e_c|^2 from the kept u (incremental update), without recomputing W r + q.
+  double kept_squared_error() const {
+    double sum = 0;
+    for (std::size_t c = 0; c < r_.size(); ++c) sum += natural_map_squared(r_[c], u_[c], problem_.mu[c]);
+    return sum;
+  }
+
+  void make_column_copy() {
+    if (options_.update == velocity_update::incremental && !column_copy_made_) {
+      by_column_ = problem_.W.column_major();
+      column_copy_made_ = true;
+    }
+  }
 
   laws::impulse2 relax(const laws::impulse2& solved, const laws::impulse2& old) const {
     const double w = options_.relaxation;
@@ -212,6 +278,7 @@ class delassus_nlgs {
   Order order_;
   std::vector<symmetric_block> local_;
   delassus_matrix by_column_;
+  bool column_copy_made_ = false;
   std::vector<laws::impulse2> r_;
   std::vector<laws::velocity2> u_;
   std::vector<std::uint32_t> visit_;

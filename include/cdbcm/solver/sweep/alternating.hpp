@@ -11,11 +11,18 @@ namespace cdbcm::solver::sweep {
 struct alternating {
   static constexpr std::string_view name = "alternating";
   void begin_step(std::uint64_t) {}
+  // Each sweep leaves the indices in the opposite order to the next one's: reversing is O(n),
+  // where sorting again would cost O(n log n) comparisons.
   void arrange(std::span<std::uint32_t> indices, int sweep) {
-    if (sweep % 2 == 0)
-      std::sort(indices.begin(), indices.end());
+    const auto descending = [](auto a, auto b) { return a > b; };
+    const bool forward = sweep % 2 == 0;
+    const auto wanted = [&](auto a, auto b) { return forward ? a < b : a > b; };
+    if (std::is_sorted(indices.begin(), indices.end(), wanted)) return;
+    if (forward ? std::is_sorted(indices.begin(), indices.end(), descending)
+                : std::is_sorted(indices.begin(), indices.end()))
+      std::reverse(indices.begin(), indices.end());
     else
-      std::sort(indices.begin(), indices.end(), [](auto a, auto b) { return a > b; });
+      std::sort(indices.begin(), indices.end(), wanted);
   }
 };
 
