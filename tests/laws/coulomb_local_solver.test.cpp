@@ -61,6 +61,31 @@ TEST_SUITE("laws/coulomb_local_solver") {
     }
   }
 
+  TEST_CASE("with precomputed reciprocals: the same case and the same impulse to rounding") {
+    cdbcm::rng g(43);
+    int stick = 0, slide = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const double a = g.uniform(0.1, 10), c = g.uniform(0.1, 10);
+      const double w_tn = g.uniform(-0.95, 0.95) * std::sqrt(a * c);
+      const double mu = k % 10 == 0 ? 0.0 : g.uniform(0, 1.5);
+      const double b_t = g.uniform(-5, 5), b_n = g.uniform(-5, 5);
+      const auto plain = solve_coulomb_local(a, w_tn, c, b_t, b_n, mu);
+      const auto fast =
+          solve_coulomb_local(a, w_tn, c, b_t, b_n, mu, coulomb_local_factors_of(a, w_tn, c, mu));
+      const double scale = std::abs(plain.r.t) + std::abs(plain.r.n) + 1e-300;
+      CHECK(std::abs(fast.r.t - plain.r.t) <= 1e-13 * scale);
+      CHECK(std::abs(fast.r.n - plain.r.n) <= 1e-13 * scale);
+      // Only a solution on a case boundary may change case (both cases then give one point).
+      if (fast.status != plain.status) CHECK(std::abs(std::abs(plain.r.t) - mu * plain.r.n) <= 1e-12 * scale);
+      check_coulomb(a, w_tn, c, b_t, b_n, mu, fast);
+      stick += plain.status == contact_status::stick;
+      slide +=
+          plain.status == contact_status::slide_positive || plain.status == contact_status::slide_negative;
+    }
+    CHECK(stick > 1000);  // both cases are exercised
+    CHECK(slide > 1000);
+  }
+
   TEST_CASE("cone projection") {
     const auto inside = project_on_coulomb_cone({0.1, 1}, 0.5);
     CHECK(inside.t == 0.1);

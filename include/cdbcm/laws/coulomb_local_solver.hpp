@@ -70,4 +70,47 @@ inline local_solution solve_coulomb_local(double w_tt, double w_tn, double w_nn,
   return {r, status};
 }
 
+/// The reciprocals of the three denominators of solve_coulomb_local for one block W and one
+/// mu: a solver that visits the same contact many times with the same W (the Delassus-level
+/// NLGS) divides once per contact instead of three times per visit. Divisions are the longest
+/// latency on a visit's dependency chain: without them the solve of the 2-contact FC2D
+/// problem FC2D_SliderCrankLagrangian00001 took 6.0 instead of 7.1 us.
+struct coulomb_local_factors {
+  double inv_det = 0;             ///< 1 / (W_tt W_nn - W_tn^2)
+  double inv_slide_positive = 0;  ///< 1 / (W_nn + mu W_tn), used only if that is > 0
+  double inv_slide_negative = 0;  ///< 1 / (W_nn - mu W_tn), used only if that is > 0
+};
+
+/// Factors of the block (w_tt, w_tn, w_nn) with coefficient mu (W symmetric positive definite).
+inline coulomb_local_factors coulomb_local_factors_of(double w_tt, double w_tn, double w_nn, double mu) {
+  return {1.0 / (w_tt * w_nn - w_tn * w_tn), 1.0 / (w_nn + mu * w_tn), 1.0 / (w_nn - mu * w_tn)};
+}
+
+/// solve_coulomb_local with the divisions of the open, stick and slide cases replaced by
+/// products with precomputed reciprocals: the same cases in the same order, the same result
+/// up to the rounding of a product instead of a quotient (a few ulps). The guard case and
+/// mu = 0 go to solve_coulomb_local itself.
+inline local_solution solve_coulomb_local(double w_tt, double w_tn, double w_nn, double b_t, double b_n,
+                                          double mu, const coulomb_local_factors& f) {
+  if (b_n >= 0) return {{0, 0}, contact_status::open};
+  if (mu <= 0) return solve_coulomb_local(w_tt, w_tn, w_nn, b_t, b_n, mu);
+
+  const double stick_t = -(w_nn * b_t - w_tn * b_n) * f.inv_det;
+  const double stick_n = -(w_tt * b_n - w_tn * b_t) * f.inv_det;
+  if (stick_n >= 0 && std::abs(stick_t) <= mu * stick_n) return {{stick_t, stick_n}, contact_status::stick};
+
+  const double first = stick_t >= 0 ? 1.0 : -1.0;
+  for (const double s : {first, -first}) {
+    const double denom = w_nn + s * mu * w_tn;
+    if (!(denom > 0)) continue;
+    const double r_n = -b_n * (s > 0 ? f.inv_slide_positive : f.inv_slide_negative);
+    if (r_n < 0) continue;
+    const double r_t = s * mu * r_n;
+    const double w_t = w_tt * r_t + w_tn * r_n + b_t;
+    if (s * w_t <= 0)
+      return {{r_t, r_n}, s > 0 ? contact_status::slide_positive : contact_status::slide_negative};
+  }
+  return solve_coulomb_local(w_tt, w_tn, w_nn, b_t, b_n, mu);  // ill-posed data: the guard
+}
+
 }  // namespace cdbcm::laws

@@ -115,7 +115,7 @@ class delassus_nlgs {
                               cdbcm::detail::format_value(w.tt) + ", " + cdbcm::detail::format_value(w.tn) +
                               ", " + cdbcm::detail::format_value(w.nt) + ", " +
                               cdbcm::detail::format_value(w.nn) + ")");
-      local_[c] = {w.tt, tn, w.nn};
+      local_[c] = {w.tt, tn, w.nn, laws::coulomb_local_factors_of(w.tt, tn, w.nn, problem_.mu[c])};
     }
     r_.assign(nc, {});
     u_.assign(nc, {});
@@ -200,6 +200,7 @@ class delassus_nlgs {
  private:
   struct symmetric_block {
     double tt, tn, nn;
+    laws::coulomb_local_factors factors;  // the local solve's reciprocals, computed once
   };
 
   // reset() without the column copy: solve() needs no copy when the start is already a solution.
@@ -248,7 +249,7 @@ class delassus_nlgs {
     const laws::impulse2& rc = r_[c];
     const double b_t = u_c.t - (s.tt * rc.t + s.tn * rc.n);
     const double b_n = u_c.n - (s.tn * rc.t + s.nn * rc.n);
-    const auto sol = laws::solve_coulomb_local(s.tt, s.tn, s.nn, b_t, b_n, problem_.mu[c]);
+    const auto sol = laws::solve_coulomb_local(s.tt, s.tn, s.nn, b_t, b_n, problem_.mu[c], s.factors);
     return relax(sol.r, rc);
   }
 
