@@ -2,7 +2,26 @@ find_package(benchmark REQUIRED)
 
 # One binary, every case registered: benchmarks/<module>/*.bench.cpp mirrors include/cdbcm/.
 file(GLOB_RECURSE CDBCM_BENCH_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.bench.cpp")
+
+# Side-by-side cases against Box2D 2.4 (benchmarks/compare/box2d_*.bench.cpp), built only when
+# its CMake package is found (Debian/Ubuntu: libbox2d-dev; scripts/install-deps.sh --comparisons).
+option(CDBCM_WITH_BOX2D "Build the Box2D comparison benchmarks if Box2D 2.4 is found" ON)
+if(CDBCM_WITH_BOX2D)
+  find_package(box2d 2.4 CONFIG QUIET)
+endif()
+if(CDBCM_WITH_BOX2D AND box2d_FOUND)
+  message(STATUS "cdbcm_bench: Box2D ${box2d_VERSION} found, comparison benchmarks built")
+else()
+  list(FILTER CDBCM_BENCH_SOURCES EXCLUDE REGEX "/compare/box2d_[^/]*\\.bench\\.cpp$")
+  message(STATUS "cdbcm_bench: Box2D comparison benchmarks not built (Box2D 2.4 not found or CDBCM_WITH_BOX2D=OFF)")
+endif()
+
 add_executable(cdbcm_bench ${CDBCM_BENCH_SOURCES})
 target_link_libraries(cdbcm_bench PRIVATE cdbcm_dev benchmark::benchmark_main)
 target_compile_definitions(cdbcm_bench PRIVATE CDBCM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   CDBCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(CDBCM_WITH_BOX2D AND box2d_FOUND)
+  # Imported target: its include directory is a SYSTEM one, so Box2D's headers do not warn.
+  target_link_libraries(cdbcm_bench PRIVATE box2d::box2d)
+  target_compile_definitions(cdbcm_bench PRIVATE CDBCM_HAVE_BOX2D=1)
+endif()
