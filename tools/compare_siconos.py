@@ -228,7 +228,7 @@ def main():
     if not os.access(args.program, os.X_OK):
         parser.error("cdbcm-fc2d not found at %s (build it or give --program)" % args.program)
     try:
-        import siconos.numerics as sn  # noqa: F401  (only checked here; the workers use it)
+        import siconos.numerics  # noqa: F401  (checked here, before any run; the workers use it)
     except ImportError as e:
         print("compare_siconos: cannot import siconos.numerics (%s); it is Debian's "
               "python3-siconos, for /usr/bin/python3" % e, file=sys.stderr)
@@ -285,12 +285,15 @@ def main():
         c, s = entry["cdbcm"], entry["siconos"]
         if "median_seconds" in c and "median_seconds" in s and s["median_seconds"] > 0:
             entry["ratio_cdbcm_over_siconos"] = c["median_seconds"] / s["median_seconds"]
+            # the fastest run of each, the figure least inflated by other load on the machine
+            entry["ratio_of_fastest_runs"] = min(c["seconds"]) / min(s["seconds"])
             entry["cdbcm_at_least_2x_faster"] = entry["ratio_cdbcm_over_siconos"] <= 0.5
             entry["cdbcm_iterations_not_more"] = c["iterations"] <= s["iterations"]
         results.append(entry)
 
-    print("%-36s %6s %11s %10s %10s %10s %10s %10s %7s" %
-          ("file", "nc", "iter c/S", "err c", "err S", "S own", "median c", "median S", "c/S"))
+    print("%-36s %6s %11s %10s %10s %10s %10s %10s %7s %7s" %
+          ("file", "nc", "iter c/S", "err c", "err S", "S own", "median c", "median S", "c/S",
+           "min c/S"))
     for e in results:
         c, s = e["cdbcm"], e["siconos"]
         flags = []
@@ -300,15 +303,17 @@ def main():
             if "failure" in x:
                 flags.append("%s FAILED: %s" % (label, x["failure"][:70]))
         ratio = e.get("ratio_cdbcm_over_siconos")
-        print("%-36s %6d %11s %10s %10s %10s %10s %10s %7s %s" %
+        fastest = e.get("ratio_of_fastest_runs")
+        print("%-36s %6d %11s %10s %10s %10s %10s %10s %7s %7s %s" %
               (e["file"][:36], e["contacts"],
                "%s/%s" % (c.get("iterations", "-"), s.get("iterations", "-")),
                fmt_e(c.get("error")), fmt_e(s.get("error")), fmt_e(s.get("own_error")),
                fmt_s(c.get("median_seconds")), fmt_s(s.get("median_seconds")),
-               "-" if ratio is None else "%.3f" % ratio, "; ".join(flags)))
+               "-" if ratio is None else "%.3f" % ratio,
+               "-" if fastest is None else "%.3f" % fastest, "; ".join(flags)))
     print("c = cdbcm (cdbcm-fc2d %s), S = Siconos NSGS; err: independent natural-map error "
-          "(worst run), S own: Siconos' own final error; times: median of %d alternating runs (s)"
-          % (" ".join(extra), args.repetitions))
+          "(worst run), S own: Siconos' own final error; times: median of %d alternating runs (s); "
+          "c/S: ratio of the medians, min c/S: of the fastest runs" % (" ".join(extra), args.repetitions))
     for f in failures:
         print("FAILURE: " + f)
 
