@@ -23,7 +23,7 @@
 //   incremental:   keeps u = W r + q and, after each visit, u += W_{.c} dr_c (walks block
 //                  column c of a column-major copy of W).
 // incremental is the default: on fc2d_granularflowonwall_02020_00213 a sweep costs 5.5 vs
-// 7.5 ns per contact visit in forward order and 20 vs 23 ns shuffled (CPU time,
+// 5.8 ns per contact visit in forward order and 18 vs 21 ns shuffled (CPU time,
 // benchmarks/solver/fc2d_nlgs.bench.cpp), because an open contact whose impulse stays zero
 // costs no update at all and u_c is read in place instead of gathering every r_d of the row.
 // Nothing is allocated once the solver is built.
