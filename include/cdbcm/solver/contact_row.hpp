@@ -18,16 +18,25 @@
 
 namespace cdbcm::solver {
 
+/// One contact point as the body-level solver reads it (see the file comment for the formulas).
 struct contact_row {
-  body::body_index i = 0, j = 0;  ///< candidate, antagonist (the ground slot for walls)
-  double nx = 0, ny = 1;          ///< unit normal from j to i; t = (-ny, nx)
-  double rti = 0, rni = 0;        ///< r_i x t, r_i x n (m)
-  double rtj = 0, rnj = 0;        ///< r_j x t, r_j x n (m)
-  double w_tt = 0, w_tn = 0, w_nn = 0;
-  double wall_t = 0, wall_n = 0;  ///< wall material velocity at x_c, end of step (m/s)
-  double r_t = 0, r_n = 0;        ///< impulse over the step (N s/m)
-  laws::velocity2 shift;          ///< restitution shift E u- (m/s)
-  double gap = 0;                 ///< gap at the intermediate configuration (m)
+  body::body_index i = 0;  ///< candidate body
+  body::body_index j = 0;  ///< antagonist body (the ground slot for walls)
+  double nx = 0;           ///< unit normal from j to i, x; t = (-ny, nx)
+  double ny = 1;           ///< unit normal, y
+  double rti = 0;          ///< r_i x t (m)
+  double rni = 0;          ///< r_i x n (m)
+  double rtj = 0;          ///< r_j x t (m)
+  double rnj = 0;          ///< r_j x n (m)
+  double w_tt = 0;         ///< Delassus block W_tt (m/s per N s/m)
+  double w_tn = 0;         ///< W_tn = W_nt
+  double w_nn = 0;         ///< W_nn
+  double wall_t = 0;       ///< tangential wall material velocity at x_c, end of step (m/s)
+  double wall_n = 0;       ///< normal wall material velocity at x_c, end of step (m/s)
+  double r_t = 0;          ///< tangential impulse over the step (N s/m)
+  double r_n = 0;          ///< normal impulse over the step (N s/m)
+  laws::velocity2 shift;   ///< restitution shift E u- (m/s)
+  double gap = 0;          ///< gap at the intermediate configuration (m)
 };
 
 /// Relative velocity of a point from the current body velocities.

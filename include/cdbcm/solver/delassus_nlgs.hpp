@@ -53,6 +53,7 @@ enum class velocity_update : std::uint8_t {
   incremental,    ///< u kept up to date by impulse increments
 };
 
+/// Settings of the Delassus-level NLGS (the FC2D suite's defaults: tolerance 1e-5, 10000 sweeps).
 struct delassus_nlgs_options {
   double tolerance = 1e-5;     ///< natural-map error to reach (relative to |q|, dimensionless)
   int max_iterations = 10000;  ///< sweep cap
@@ -60,8 +61,9 @@ struct delassus_nlgs_options {
   int refresh_every = 50;   ///< incremental update: most sweeps between two recomputations of u = W r + q
   double relaxation = 1.0;  ///< omega in (0, 2); 1 is plain Gauss-Seidel
   std::uint64_t seed = 0x2C0FFEE5EEDull;  ///< handed to SweepOrder::begin_step (the shuffled permutations)
-  velocity_update update = velocity_update::incremental;
+  velocity_update update = velocity_update::incremental;  ///< how b_c is obtained at each visit
 
+  /// Throws input_error naming the option (delassus_nlgs_options.tolerance, ...) if out of range.
   void validate() const {
     require_non_negative("delassus_nlgs_options.tolerance", tolerance);
     if (max_iterations < 0)
@@ -80,6 +82,7 @@ struct delassus_nlgs_options {
   }
 };
 
+/// What solve() found: the impulses and how well they solve the problem.
 struct delassus_nlgs_result {
   std::vector<laws::impulse2> r;                           ///< impulses per contact, (t, n) (N s/m)
   int iterations = 0;                                      ///< sweeps performed
@@ -97,6 +100,7 @@ struct delassus_nlgs_result {
 template <sweep::SweepOrder Order = sweep::shuffled>
 class delassus_nlgs {
  public:
+  /// Validates the problem and the options (input_error names the field) and sizes every buffer.
   explicit delassus_nlgs(const delassus_problem& problem, delassus_nlgs_options options = {},
                          Order order = {})
       : problem_(problem), options_(options), order_(std::move(order)) {
@@ -193,8 +197,11 @@ class delassus_nlgs {
     return out;
   }
 
+  /// The current impulses, (t, n) per contact (N s/m).
   std::span<const laws::impulse2> impulses() const { return r_; }
+  /// Sweeps done since the last reset().
   int sweeps() const { return sweeps_; }
+  /// The options in use.
   const delassus_nlgs_options& options() const { return options_; }
 
  private:

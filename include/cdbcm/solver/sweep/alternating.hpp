@@ -8,9 +8,14 @@
 
 namespace cdbcm::solver::sweep {
 
+/// Ascending indices in even sweeps, descending in odd ones (symmetric Gauss-Seidel), which
+/// halves the directional bias of a fixed order. Models SweepOrder.
 struct alternating {
+  /// Requirement (2) of SweepOrder.
   static constexpr std::string_view name = "alternating";
+  /// Requirement (3): nothing random.
   void begin_step(std::uint64_t) {}
+  /// Requirement (4): ascending in even sweeps, descending in odd ones.
   // Each sweep leaves the indices in the opposite order to the next one's: reversing is O(n),
   // where sorting again would cost O(n log n) comparisons.
   void arrange(std::span<std::uint32_t> indices, int sweep) {
