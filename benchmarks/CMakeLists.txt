@@ -20,6 +20,10 @@ add_executable(cdbcm_bench ${CDBCM_BENCH_SOURCES})
 target_link_libraries(cdbcm_bench PRIVATE cdbcm_dev benchmark::benchmark_main)
 target_compile_definitions(cdbcm_bench PRIVATE CDBCM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   CDBCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The parallel sweep order's cases run on OpenMP threads when OpenMP is found (cdbcm::openmp).
+if(TARGET cdbcm::openmp)
+  target_link_libraries(cdbcm_bench PRIVATE cdbcm::openmp)
+endif()
 if(CDBCM_WITH_BOX2D AND box2d_FOUND)
   # Imported target: its include directory is a SYSTEM one, so Box2D's headers do not warn.
   target_link_libraries(cdbcm_bench PRIVATE box2d::box2d)

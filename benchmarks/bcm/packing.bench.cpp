@@ -34,13 +34,22 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <memory>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "cdbcm/bcm/particle_set.hpp"
+#include "cdbcm/io/checkpoint.hpp"
+#include "cdbcm/io/vtk_writer.hpp"
 #include "cdbcm/laws/bonded_cell.hpp"
 #include "cdbcm/simulation.hpp"
+#include "cdbcm/solver/detail/openmp.hpp"
+#include "cdbcm/solver/sweep/forward.hpp"
+#include "cdbcm/solver/sweep/partitioned.hpp"
 #include "cdbcm/tessellation/voronoi.hpp"
 #include "cdbcm_scenarios/drum_fill.hpp"
 
@@ -123,18 +132,18 @@ cdbcm::simulation_parameters bcm_parameters() {
   return p;
 }
 
+cdbcm::laws::bonded_cell<> bcm_law() {
+  return cdbcm::laws::bonded_cell<>{
+      .c_n = 1e6, .beta = 1.0, .epsilon = 1e-6, .mu = 0.4, .friction = cdbcm::laws::signorini_coulomb{0.4}};
+}
+
 struct packing {
   bcm_simulation sim;
   cdbcm::bcm::particle_set particles;
   std::vector<cdbcm::geometry::convex_polygon> outlines;  // the parents' world polygons
   double build_seconds = 0;                               // copy of the rigid scene into sim
   double warm_up_seconds = 0;                             // the warm-up BCM steps
-  explicit packing(const cdbcm::simulation_parameters& p)
-      : sim(p, cdbcm::laws::bonded_cell<>{.c_n = 1e6,
-                                          .beta = 1.0,
-                                          .epsilon = 1e-6,
-                                          .mu = 0.4,
-                                          .friction = cdbcm::laws::signorini_coulomb{0.4}}) {}
+  explicit packing(const cdbcm::simulation_parameters& p) : sim(p, bcm_law()) {}
 };
 
 // Copies the rigid scene into a BCM simulation: drum, balls as rigid bodies, pentagons cut into
@@ -283,3 +292,222 @@ void BM_bcm_packing_tessellation(benchmark::State& state) {
 BENCHMARK(BM_bcm_packing_tessellation)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+// ---- Parallel sweep order and the per-stage profile (docs/performance.md, "Parallel sweep") ----
+// BM_bcm_packing_parallel_sweep/<cap>/<tolerance x 1e6>: one measured BCM step of the at-rest
+// packing (its own copy, built and warmed up as above, then frozen as a checkpoint) with seven
+// sweep orders, each restarted from the same checkpoint bytes: sweep::shuffled (the default),
+// sweep::forward, sweep::partitioned with P = 2 parts on 1 and on 2 OpenMP threads, with P = 8
+// parts on 2 threads, and with P = 2 unshuffled (storage order inside each part, the parallel
+// counterpart of forward) on 1 and 2 threads. One benchmark iteration runs the seven once, in an
+// order rotated every iteration (and across repetitions), so that the machine's load falls on
+// all of them alike; the counters are medians over the iterations: <order>_solve_ms,
+// <order>_sweeps, <order>_e_mean, <order>_e_max (residuals of the last checked sweep),
+// <order>_ns_per_contact_iteration; the speed-ups of the solve: speedup_2threads_vs_shuffled,
+// speedup_2threads_vs_1thread (the same parts, the same bits: a pure parallel speed-up;
+// identical_1_vs_2_threads = 1 when the velocities after the two runs are bitwise equal),
+// speedup_8parts_2threads_vs_shuffled, speedup_unshuffled_2threads_vs_1thread and
+// speedup_unshuffled_2threads_vs_forward; boundary_fraction_2parts and _8parts, the share of the
+// active points on the cuts (swept by one thread). Stage medians of the shuffled step:
+// stage_detection_ms, stage_prepare_ms, stage_solve_ms, stage_update_ms (the rest of step():
+// bonds, warm-start memory, energy, positions), stage_fragments_ms (particle_set::update and
+// measure), stage_output_ms (a VTK frame of every cell written to a temporary directory plus a
+// checkpoint serialized to memory). load_1min_start/end: the load average around the run.
+struct shuffled_bcm_config : bcm_config {};
+struct forward_bcm_config : bcm_config {
+  using sweep_order = cdbcm::solver::sweep::forward;
+};
+struct partitioned_bcm_config : bcm_config {
+  using sweep_order = cdbcm::solver::sweep::partitioned;
+};
+
+struct frozen_packing {
+  std::string checkpoint;  // the simulation after its warm-up
+  cdbcm::bcm::particle_set particles;
+};
+const frozen_packing& frozen_at_rest() {
+  static const frozen_packing f = [] {
+    const auto pk = make_packing(settled_rigid(), 0.0, warm_up_at_rest);
+    cdbcm::io::checkpoint_writer w("bcm packing");
+    pk->sim.serialize(w);
+    return frozen_packing{w.contents(), pk->particles};
+  }();
+  return f;
+}
+
+template <class Config>
+std::unique_ptr<cdbcm::simulation<Config>> thaw(const cdbcm::solver::solver_parameters& solver,
+                                                typename Config::sweep_order sweep = {}) {
+  auto p = bcm_parameters();
+  auto s =
+      std::make_unique<cdbcm::simulation<Config>>(p, bcm_law(), cdbcm::restitution::weighted_mean{}, sweep);
+  cdbcm::io::checkpoint_reader r(frozen_at_rest().checkpoint, "bcm packing", "bcm packing");
+  s->serialize(r);
+  r.finish();
+  s->set_solver_parameters(solver);  // after loading: the checkpoint checks the run's own settings
+  return s;
+}
+
+void set_threads(int n) {
+#if defined(_OPENMP)
+  omp_set_num_threads(n);
+#else
+  (void)n;
+#endif
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+double load_1min() {
+  double load[1] = {0};
+  return getloadavg(load, 1) == 1 ? load[0] : -1;
+}
+
+void BM_bcm_packing_parallel_sweep(benchmark::State& state) {
+  auto solver = bcm_parameters().solver;
+  solver.max_iterations = static_cast<int>(state.range(0));
+  solver.tolerance = 1e-6 * static_cast<double>(state.range(1));
+  const auto& frozen = frozen_at_rest();
+  const int threads_before = cdbcm::solver::detail::max_threads();
+  state.counters["load_1min_start"] = load_1min();
+
+  constexpr int variants = 7;
+  const char* names[variants] = {"shuffled",
+                                 "forward",
+                                 "partitioned_1thread",
+                                 "partitioned_2threads",
+                                 "partitioned_8parts_2threads",
+                                 "partitioned_unshuffled_1thread",
+                                 "partitioned_unshuffled_2threads"};
+  std::vector<double> solve[variants], sweeps[variants], e_mean[variants], e_max[variants],
+      per_visit[variants];
+  std::vector<double> detection, prepare, stage_solve, update, fragments, output;
+  std::vector<double> speedup_vs_shuffled, speedup_vs_1thread, speedup_8parts_vs_shuffled,
+      speedup_unshuffled_vs_1thread, speedup_unshuffled_vs_forward;
+  double identical = 1, contacts = 0, boundary2 = 0, boundary8 = 0;
+  const auto tmp = std::filesystem::temp_directory_path() / "cdbcm_bench_output";
+  std::filesystem::create_directories(tmp);
+  static int round = 0;  // carried over repetitions, so that the rotation goes on
+  for (auto _ : state) {
+    double solve_s[variants] = {};
+    std::vector<cdbcm::body::body_velocity> after_1thread, after_2threads;
+    for (int r = 0; r < variants; ++r) {
+      const int v = (r + round) % variants;
+      const auto record = [&](const cdbcm::step_report& rep) {
+        solve_s[v] = rep.solve_seconds;
+        solve[v].push_back(1e3 * rep.solve_seconds);
+        sweeps[v].push_back(rep.solve.iterations);
+        e_mean[v].push_back(rep.solve.mean_change);
+        e_max[v].push_back(rep.solve.max_change);
+        per_visit[v].push_back(1e9 * rep.solve_seconds /
+                               std::max(1.0, double(rep.solve.active_points) * rep.solve.iterations));
+        contacts = rep.contacts;
+      };
+      if (v == 0) {
+        auto sim = thaw<shuffled_bcm_config>(solver);
+        auto particles = frozen.particles;
+        const auto t0 = std::chrono::steady_clock::now();
+        const auto rep = sim->step();
+        const double wall = seconds_since(t0);
+        record(rep);
+        detection.push_back(1e3 * rep.detection_seconds);
+        prepare.push_back(1e3 * rep.prepare_seconds);
+        stage_solve.push_back(1e3 * rep.solve_seconds);
+        update.push_back(1e3 * (wall - rep.detection_seconds - rep.prepare_seconds - rep.solve_seconds));
+        const auto t1 = std::chrono::steady_clock::now();
+        particles.update(*sim);
+        const auto measures = particles.measure(*sim);
+        benchmark::DoNotOptimize(measures);
+        fragments.push_back(1e3 * seconds_since(t1));
+        const auto t2 = std::chrono::steady_clock::now();
+        cdbcm::io::polygon_frame frame;
+        const auto& b = sim->bodies();
+        for (cdbcm::body::body_index k = 0; k < b.size(); ++k) {
+          for (const auto& p : b.world_vertices(k)) {
+            frame.x.push_back(p.x());
+            frame.y.push_back(p.y());
+          }
+          frame.offsets.push_back(static_cast<std::uint32_t>(frame.x.size()));
+        }
+        cdbcm::io::write_vtp(tmp / "cells.vtp", frame);
+        cdbcm::io::checkpoint_writer w("bcm packing");
+        sim->serialize(w);
+        benchmark::DoNotOptimize(w.size());
+        output.push_back(1e3 * seconds_since(t2));
+      } else if (v == 1) {
+        record(thaw<forward_bcm_config>(solver)->step());
+      } else {
+        const std::uint32_t parts = v == 4 ? 8 : 2;
+        set_threads(v == 2 || v == 5 ? 1 : 2);
+        auto sim = thaw<partitioned_bcm_config>(solver, cdbcm::solver::sweep::partitioned{parts, v < 5});
+        record(sim->step());
+        set_threads(threads_before);
+        const auto vel = sim->bodies().velocities();
+        if (v == 2) after_1thread.assign(vel.begin(), vel.end());
+        if (v == 3) after_2threads.assign(vel.begin(), vel.end());
+        // Share of the points on the cut, swept by one thread.
+        std::vector<std::uint32_t> active;
+        for (std::uint32_t a = 0; a < sim->contacts().size(); ++a)
+          if (sim->contact_statuses()[a] != cdbcm::laws::contact_status::inactive) active.push_back(a);
+        cdbcm::solver::sweep::partitioned cut{parts};
+        cut.partition(sim->contacts(), active, sim->bodies().velocities());
+        (v == 4 ? boundary8 : boundary2) = double(cut.boundary(0).size()) / double(active.size());
+      }
+    }
+    speedup_vs_shuffled.push_back(solve_s[0] / solve_s[3]);
+    speedup_vs_1thread.push_back(solve_s[2] / solve_s[3]);
+    speedup_8parts_vs_shuffled.push_back(solve_s[0] / solve_s[4]);
+    speedup_unshuffled_vs_1thread.push_back(solve_s[5] / solve_s[6]);
+    speedup_unshuffled_vs_forward.push_back(solve_s[1] / solve_s[6]);
+    if (after_1thread.size() != after_2threads.size() ||
+        std::memcmp(after_1thread.data(), after_2threads.data(),
+                    after_1thread.size() * sizeof(cdbcm::body::body_velocity)) != 0)
+      identical = 0;
+    ++round;
+  }
+  std::filesystem::remove_all(tmp);
+  for (int v = 0; v < variants; ++v) {
+    const std::string n = names[v];
+    state.counters[n + "_solve_ms"] = median(solve[v]);
+    state.counters[n + "_sweeps"] = median(sweeps[v]);
+    state.counters[n + "_e_mean"] = median(e_mean[v]);
+    state.counters[n + "_e_max"] = median(e_max[v]);
+    state.counters[n + "_ns_per_contact_iteration"] = median(per_visit[v]);
+  }
+  state.counters["speedup_2threads_vs_shuffled"] = median(speedup_vs_shuffled);
+  state.counters["speedup_2threads_vs_1thread"] = median(speedup_vs_1thread);
+  state.counters["speedup_8parts_2threads_vs_shuffled"] = median(speedup_8parts_vs_shuffled);
+  state.counters["speedup_unshuffled_2threads_vs_1thread"] = median(speedup_unshuffled_vs_1thread);
+  state.counters["speedup_unshuffled_2threads_vs_forward"] = median(speedup_unshuffled_vs_forward);
+  state.counters["boundary_fraction_2parts"] = boundary2;
+  state.counters["boundary_fraction_8parts"] = boundary8;
+  state.counters["identical_1_vs_2_threads"] = identical;
+  state.counters["stage_detection_ms"] = median(detection);
+  state.counters["stage_prepare_ms"] = median(prepare);
+  state.counters["stage_solve_ms"] = median(stage_solve);
+  state.counters["stage_update_ms"] = median(update);
+  state.counters["stage_fragments_ms"] = median(fragments);
+  state.counters["stage_output_ms"] = median(output);
+  state.counters["contacts"] = contacts;
+  state.counters["openmp_threads_available"] = threads_before;
+  state.counters["load_1min_end"] = load_1min();
+  state.SetLabel("h = 1e-5 s, P = 2 parts, medians over rotated rounds");
+}
+// Cap 1000 and tolerance 1e-4 are the packing's own numerics (no order converges in 1000 sweeps
+// from the warm-up state: equal sweep counts, compare the residuals); tolerance 2e-3 with cap
+// 3000 measures the time to one residual (every order converges before the cap).
+BENCHMARK(BM_bcm_packing_parallel_sweep)
+    ->Args({1000, 100})
+    ->Iterations(4)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
+BENCHMARK(BM_bcm_packing_parallel_sweep)
+    ->Args({3000, 2000})
+    ->Iterations(3)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();

@@ -50,6 +50,8 @@
 #include "cdbcm/solver/sweep/alternating.hpp"
 #include "cdbcm/solver/sweep/concepts.hpp"
 #include "cdbcm/solver/sweep/forward.hpp"
+#include "cdbcm/solver/sweep/parallel_concepts.hpp"
+#include "cdbcm/solver/sweep/partitioned.hpp"
 #include "cdbcm/solver/sweep/shuffled.hpp"
 #include "cdbcm/solver/warm_start.hpp"
 #include "cdbcm/tessellation/concepts.hpp"

@@ -45,6 +45,12 @@ static_assert(RestitutionRule<cdbcm::restitution::none>);
 static_assert(SweepOrder<cdbcm::solver::sweep::forward>);
 static_assert(SweepOrder<cdbcm::solver::sweep::alternating>);
 static_assert(SweepOrder<cdbcm::solver::sweep::shuffled>);
+// The parallel policy is a sweep order too (the serial fallback of arrange()), and the serial ones
+// are not parallel ones: nlgs_solve keeps their loop.
+static_assert(SweepOrder<cdbcm::solver::sweep::partitioned>);
+static_assert(cdbcm::solver::sweep::ParallelSweepOrder<cdbcm::solver::sweep::partitioned>);
+static_assert(!cdbcm::solver::sweep::ParallelSweepOrder<cdbcm::solver::sweep::shuffled>);
+static_assert(!cdbcm::solver::sweep::ParallelSweepOrder<cdbcm::solver::sweep::forward>);
 
 static_assert(SimulatorConfig<cdbcm::default_config>);
 
@@ -231,6 +237,53 @@ struct sweep_not_copyable {  // (1)
 };
 static_assert(!SweepOrder<sweep_not_copyable>);
 
+// ParallelSweepOrder (sweep/parallel_concepts.hpp): a reference model, then (5)-(8) broken.
+using cdbcm::solver::contact_row;
+using cdbcm::solver::sweep::ParallelSweepOrder;
+using row_span = std::span<const contact_row>;
+using index_span = std::span<const std::uint32_t>;
+using body_span = std::span<const cdbcm::body::body_velocity>;
+struct parallel_ok : sweep_ok {
+  void partition(row_span, index_span, body_span) {}
+  std::uint32_t parts() const { return 1; }
+  index_span part(std::uint32_t, int) { return {}; }
+  index_span boundary(int) { return {}; }
+};
+static_assert(ParallelSweepOrder<parallel_ok>);
+struct parallel_without_partition : sweep_ok {  // (5)
+  std::uint32_t parts() const { return 1; }
+  index_span part(std::uint32_t, int) { return {}; }
+  index_span boundary(int) { return {}; }
+};
+static_assert(!ParallelSweepOrder<parallel_without_partition>);
+struct parallel_parts_not_const : sweep_ok {  // (6): queried through a const policy
+  void partition(row_span, index_span, body_span) {}
+  std::uint32_t parts() { return 1; }
+  index_span part(std::uint32_t, int) { return {}; }
+  index_span boundary(int) { return {}; }
+};
+static_assert(!ParallelSweepOrder<parallel_parts_not_const>);
+struct parallel_part_by_value : sweep_ok {  // (7): must hand out a view of its indices
+  void partition(row_span, index_span, body_span) {}
+  std::uint32_t parts() const { return 1; }
+  std::vector<double> part(std::uint32_t, int) { return {}; }
+  index_span boundary(int) { return {}; }
+};
+static_assert(!ParallelSweepOrder<parallel_part_by_value>);
+struct parallel_without_boundary : sweep_ok {  // (8)
+  void partition(row_span, index_span, body_span) {}
+  std::uint32_t parts() const { return 1; }
+  index_span part(std::uint32_t, int) { return {}; }
+};
+static_assert(!ParallelSweepOrder<parallel_without_boundary>);
+struct parallel_not_a_sweep_order {  // (1)-(4): a refinement, not a separate family
+  void partition(row_span, index_span, body_span) {}
+  std::uint32_t parts() const { return 1; }
+  index_span part(std::uint32_t, int) { return {}; }
+  index_span boundary(int) { return {}; }
+};
+static_assert(!ParallelSweepOrder<parallel_not_a_sweep_order>);
+
 static_assert(TessellationGenerator<cdbcm::tessellation::voronoi>);
 static_assert(TessellationGenerator<cdbcm::tessellation::lattice>);
 
@@ -334,6 +387,8 @@ TEST_SUITE("static/concepts") {
     CHECK(cdbcm::solver::sweep::forward::name != cdbcm::solver::sweep::alternating::name);
     CHECK(cdbcm::solver::sweep::forward::name != cdbcm::solver::sweep::shuffled::name);
     CHECK(cdbcm::solver::sweep::alternating::name != cdbcm::solver::sweep::shuffled::name);
+    CHECK(cdbcm::solver::sweep::partitioned::name != cdbcm::solver::sweep::shuffled::name);
+    CHECK(cdbcm::solver::sweep::partitioned::name != cdbcm::solver::sweep::forward::name);
     CHECK(cdbcm::tessellation::voronoi::name != cdbcm::tessellation::lattice::name);
   }
 

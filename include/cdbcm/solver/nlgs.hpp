@@ -10,6 +10,13 @@
 //   R*  = law.solve_local(W, b)   exact local solution
 //   R  <- w R* + (1 - w) R        relaxation (w = 1 by default)
 //   v_i += M_i^-1 H_i dR, v_j -= M_j^-1 H_j dR
+//
+// With a sweep order that models sweep::ParallelSweepOrder (sweep/partitioned.hpp) each sweep
+// visits the policy's parts concurrently under OpenMP (parts share no movable body, so no two
+// threads touch the same velocity; immovable bodies such as the walls' ground slot are read but
+// never written), then its boundary points on one thread. The convergence sums are combined in
+// part order, never in thread order, so the result depends on the parts only. Without OpenMP the
+// same loop runs serially and gives the same bits.
 
 #include <algorithm>
 #include <cmath>
@@ -20,49 +27,52 @@
 
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/solver/contact_row.hpp"
+#include "cdbcm/solver/detail/openmp.hpp"
 #include "cdbcm/solver/parameters.hpp"
 #include "cdbcm/solver/sweep/concepts.hpp"
+#include "cdbcm/solver/sweep/parallel_concepts.hpp"
 
 namespace cdbcm::solver {
 
-/// Work arrays of the solver, kept between steps so that a step allocates nothing once sized.
-struct nlgs_workspace {
-  std::vector<std::uint32_t> order;
-  std::vector<laws::velocity2> settled;  ///< each point's relative velocity right after its last solve
+namespace detail {
+
+/// Convergence sums of one sweep, or of one part of it.
+struct sweep_sums {
+  double change = 0, impulse = 0, max_change = 0;
 };
 
-/// Sweeps the points listed in `active` (indices into rows) until convergence or the cap.
-/// Impulses in rows are the starting point (warm start) and must already be applied to the
-/// body velocities. `impulse_floor` (N s/m) is the smallest meaningful mean impulse (the weight
-/// impulse of the lightest body over one step) and `velocity_floor` (m/s) the smallest
-/// meaningful velocity change (gravity over one step).
-template <laws::ContactLaw Law, sweep::SweepOrder Sweep>
-solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename Law::point_state> states,
-                        std::span<laws::contact_status> status, std::span<const std::uint32_t> active,
-                        std::span<body::body_velocity> bodies, const Law& law, Sweep& order, double theta_h,
-                        double time_step, const solver_parameters& params, double impulse_floor,
-                        double velocity_floor, nlgs_workspace& work) {
-  solve_report report;
-  report.active_points = static_cast<std::uint32_t>(active.size());
-  if (active.empty()) return report;
+/// Adds the impulse increment like apply_impulse but leaves immovable bodies (zero inverse mass
+/// and inertia: the ground slot, kinematic bodies) unwritten, so that concurrent parts sharing a
+/// wall do not race on it; the values of movable bodies are the same bits.
+inline void apply_impulse_to_movable(const contact_row& c, body::body_velocity& bi, body::body_velocity& bj,
+                                     double d_t, double d_n) {
+  const double px = -c.ny * d_t + c.nx * d_n, py = c.nx * d_t + c.ny * d_n;
+  if (bi.inv_mass != 0 || bi.inv_inertia != 0) {
+    bi.vx += bi.inv_mass * px;
+    bi.vy += bi.inv_mass * py;
+    bi.omega += bi.inv_inertia * (d_t * c.rti + d_n * c.rni);
+  }
+  if (bj.inv_mass != 0 || bj.inv_inertia != 0) {
+    bj.vx -= bj.inv_mass * px;
+    bj.vy -= bj.inv_mass * py;
+    bj.omega -= bj.inv_inertia * (d_t * c.rtj + d_n * c.rnj);
+  }
+}
 
-  work.order.assign(active.begin(), active.end());
-  const bool by_velocity = params.norm == convergence_norm::velocity_change;
-  if (by_velocity) work.settled.resize(rows.size());
-  const std::span<std::uint32_t> sequence(work.order);
-  const double relax = params.relaxation;
-  const double n_active = static_cast<double>(active.size());
+/// The inputs of a sweep shared by the serial and the parallel loops; run() visits a sequence.
+template <class Law>
+struct nlgs_pass {
+  std::span<contact_row> rows;
+  std::span<const typename Law::point_state> states;
+  std::span<laws::contact_status> status;
+  std::span<body::body_velocity> bodies;
+  const Law& law;
+  laws::velocity2* settled;
+  double theta_h, time_step, relax;
+  bool by_velocity;
 
-  report.converged = false;
-  for (int sweep = 0; sweep < params.max_iterations; ++sweep) {
-    order.arrange(sequence, sweep);
-    const bool check = (sweep + 1) >= params.min_iterations &&
-                       ((sweep + 1) % params.check_every == 0 || sweep + 1 == params.max_iterations);
-    // The velocity norm compares a point's velocity at this visit with the one it settled at in
-    // the previous sweep, so that sweep must record it.
-    const bool record = by_velocity && (sweep + 2) >= params.min_iterations &&
-                        ((sweep + 2) % params.check_every == 0 || sweep + 2 == params.max_iterations);
-    const bool measure = check && (!by_velocity || sweep > 0);
+  template <bool SkipImmovable>
+  sweep_sums run(std::span<const std::uint32_t> sequence, bool measure, bool record) const {
     double sum_change = 0, sum_impulse = 0, max_change = 0;
     for (const std::uint32_t a : sequence) {
       contact_row& c = rows[a];
@@ -81,7 +91,7 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
       p.time_step = time_step;
       const laws::local_solution s = law.solve_local(p, states[a]);
       if (measure && by_velocity) {
-        const laws::velocity2 last = work.settled[a];
+        const laws::velocity2 last = settled[a];
         const double du2 = (u.t - last.t) * (u.t - last.t) + (u.n - last.n) * (u.n - last.n);
         sum_change += du2;
         max_change = std::max(max_change, du2);
@@ -96,11 +106,21 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
       const double d_t = new_t - c.r_t, d_n = new_n - c.r_n;
       c.r_t = new_t;
       c.r_n = new_n;
-      status[a] = s.status;
-      apply_impulse(c, bi, bj, d_t, d_n);
+      if constexpr (SkipImmovable) {
+        // One status byte per point: 64 points of both parts share a cache line, so an
+        // unconditional store would bounce the line between the cores at every visit (false
+        // sharing); the status rarely changes after the first sweeps.
+        if (status[a] != s.status) status[a] = s.status;
+      } else {
+        status[a] = s.status;
+      }
+      if constexpr (SkipImmovable)
+        apply_impulse_to_movable(c, bi, bj, d_t, d_n);
+      else
+        apply_impulse(c, bi, bj, d_t, d_n);
       if (record) {
         // The velocity this point is left with: W R + b with the new impulse.
-        work.settled[a] = {p.b_t + c.w_tt * new_t + c.w_tn * new_n, p.b_n + c.w_tn * new_t + c.w_nn * new_n};
+        settled[a] = {p.b_t + c.w_tt * new_t + c.w_tn * new_n, p.b_n + c.w_tn * new_t + c.w_nn * new_n};
       }
       if (measure && !by_velocity) {
         const double change = std::hypot(d_t, d_n);
@@ -109,21 +129,115 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
         sum_impulse += std::hypot(new_t, new_n);
       }
     }
-    report.iterations = sweep + 1;
-    if (measure) {
-      // The floors keep the ratios finite and meaningful when nearly every point is unloaded.
-      if (by_velocity) {
-        const double scale =
-            std::max({std::sqrt(sum_impulse / n_active), velocity_floor, std::numeric_limits<double>::min()});
-        report.mean_change = std::sqrt(sum_change / n_active) / scale;
-        report.max_change = std::sqrt(max_change) / scale;
-      } else {
-        const double mean_impulse =
-            std::max({sum_impulse / n_active, impulse_floor, std::numeric_limits<double>::min()});
-        report.mean_change = sum_change / (n_active * mean_impulse);
-        report.max_change = max_change / mean_impulse;
+    return {sum_change, sum_impulse, max_change};
+  }
+};
+
+/// Residuals of a checked sweep into report; true when both are below their bounds.
+inline bool residuals_converged(solve_report& report, const sweep_sums& sums, bool by_velocity,
+                                double n_active, const solver_parameters& params, double impulse_floor,
+                                double velocity_floor) {
+  // The floors keep the ratios finite and meaningful when nearly every point is unloaded.
+  if (by_velocity) {
+    const double scale =
+        std::max({std::sqrt(sums.impulse / n_active), velocity_floor, std::numeric_limits<double>::min()});
+    report.mean_change = std::sqrt(sums.change / n_active) / scale;
+    report.max_change = std::sqrt(sums.max_change) / scale;
+  } else {
+    const double mean_impulse =
+        std::max({sums.impulse / n_active, impulse_floor, std::numeric_limits<double>::min()});
+    report.mean_change = sums.change / (n_active * mean_impulse);
+    report.max_change = sums.max_change / mean_impulse;
+  }
+  return report.mean_change < params.tolerance && report.max_change < params.max_factor * params.tolerance;
+}
+
+}  // namespace detail
+
+/// Work arrays of the solver, kept between steps so that a step allocates nothing once sized.
+struct nlgs_workspace {
+  std::vector<std::uint32_t> order;
+  std::vector<laws::velocity2> settled;       ///< each point's relative velocity right after its last solve
+  std::vector<detail::sweep_sums> part_sums;  ///< per part of a parallel sweep order
+};
+
+/// Sweeps the points listed in `active` (indices into rows) until convergence or the cap.
+/// Impulses in rows are the starting point (warm start) and must already be applied to the
+/// body velocities. `impulse_floor` (N s/m) is the smallest meaningful mean impulse (the weight
+/// impulse of the lightest body over one step) and `velocity_floor` (m/s) the smallest
+/// meaningful velocity change (gravity over one step).
+template <laws::ContactLaw Law, sweep::SweepOrder Sweep>
+solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename Law::point_state> states,
+                        std::span<laws::contact_status> status, std::span<const std::uint32_t> active,
+                        std::span<body::body_velocity> bodies, const Law& law, Sweep& order, double theta_h,
+                        double time_step, const solver_parameters& params, double impulse_floor,
+                        double velocity_floor, nlgs_workspace& work) {
+  solve_report report;
+  report.active_points = static_cast<std::uint32_t>(active.size());
+  if (active.empty()) return report;
+
+  const bool by_velocity = params.norm == convergence_norm::velocity_change;
+  if (by_velocity) work.settled.resize(rows.size());
+  const double n_active = static_cast<double>(active.size());
+  const detail::nlgs_pass<Law> pass{
+      rows,       states, status, bodies, law, work.settled.data(), theta_h, time_step, params.relaxation,
+      by_velocity};
+  // Which sweeps measure the residual: the velocity norm compares a point's velocity at this
+  // visit with the one it settled at in the previous sweep, so that sweep must record it.
+  const auto checked = [&](int sweep) {
+    return (sweep + 1) >= params.min_iterations &&
+           ((sweep + 1) % params.check_every == 0 || sweep + 1 == params.max_iterations);
+  };
+
+  report.converged = false;
+  if constexpr (sweep::ParallelSweepOrder<Sweep>) {
+    order.partition(rows, active, bodies);
+    const std::uint32_t parts = order.parts();
+    work.part_sums.resize(parts);
+    const int threads = std::max(1, std::min(static_cast<int>(parts), detail::max_threads()));
+    bool stop = false;
+    // One parallel region per solve; per sweep, a barrier after the parts and one after the
+    // boundary (the end of `single`), which also publishes `stop` to every thread. Parts are
+    // handed out one at a time: with more parts than threads, a thread that the system holds
+    // back delays the sweep by one part, not by a fixed share of it.
+    CDBCM_OMP(parallel num_threads(threads))
+    for (int sweep = 0; sweep < params.max_iterations && !stop; ++sweep) {
+      const bool measure = checked(sweep) && (!by_velocity || sweep > 0);
+      const bool record = by_velocity && checked(sweep + 1);
+      CDBCM_OMP(for schedule(dynamic, 1))
+      for (int k = 0; k < static_cast<int>(parts); ++k)
+        work.part_sums[k] =
+            pass.template run<true>(order.part(static_cast<std::uint32_t>(k), sweep), measure, record);
+      CDBCM_OMP(single) {
+        detail::sweep_sums total;
+        for (const detail::sweep_sums& s : work.part_sums) {
+          total.change += s.change;
+          total.impulse += s.impulse;
+          total.max_change = std::max(total.max_change, s.max_change);
+        }
+        const detail::sweep_sums s = pass.template run<true>(order.boundary(sweep), measure, record);
+        total.change += s.change;
+        total.impulse += s.impulse;
+        total.max_change = std::max(total.max_change, s.max_change);
+        report.iterations = sweep + 1;
+        if (measure && detail::residuals_converged(report, total, by_velocity, n_active, params,
+                                                   impulse_floor, velocity_floor)) {
+          report.converged = true;
+          stop = true;
+        }
       }
-      if (report.mean_change < params.tolerance && report.max_change < params.max_factor * params.tolerance) {
+    }
+  } else {
+    work.order.assign(active.begin(), active.end());
+    const std::span<std::uint32_t> sequence(work.order);
+    for (int sweep = 0; sweep < params.max_iterations; ++sweep) {
+      order.arrange(sequence, sweep);
+      const bool measure = checked(sweep) && (!by_velocity || sweep > 0);
+      const bool record = by_velocity && checked(sweep + 1);
+      const detail::sweep_sums sums = pass.template run<false>(sequence, measure, record);
+      report.iterations = sweep + 1;
+      if (measure && detail::residuals_converged(report, sums, by_velocity, n_active, params, impulse_floor,
+                                                 velocity_floor)) {
         report.converged = true;
         break;
       }

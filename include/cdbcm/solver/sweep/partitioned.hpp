@@ -1,0 +1,193 @@
+#pragma once
+// Partitioned Gauss-Seidel for a few cores: once per step the movable bodies are cut into P
+// parts of about equal numbers of points, along a breadth-first order of the contact graph
+// started from a peripheral body, so that the parts are compact and the cut between them is one
+// front of the graph (O(sqrt N) points in a 2D packing: 2.5 % of them in the 1.1e4-cell packing
+// with P = 2, 12 % with P = 8). Points between bodies of one part (or one part and an immovable
+// body such as the walls' ground slot) belong to that part; the parts share no movable body and
+// are swept concurrently; the points across the cuts form the boundary, swept after the parts by
+// one thread. Inside each part and the boundary the points are shuffled afresh every sweep, with
+// one generator per part seeded from the step seed (the paper's shuffled sweeps, per part), or
+// kept in storage order with shuffle = false.
+//
+// A colouring of points by their two bodies would need at least as many colours, hence
+// barriers, as the largest number of points on one body: about 190 on a 15 mm ball among
+// 0.5 mm cells, i.e. 190 synchronisations per sweep with a handful of points each. Two parts
+// need two per sweep.
+//
+// Determinism: the parts, their orders and the way nlgs_solve combines the convergence sums
+// (part 0, 1, ..., P-1, then the boundary) depend only on P and the seed: a run is bitwise
+// identical for a given P whatever the number of threads (OMP_NUM_THREADS), with or without
+// OpenMP. Different P give different (equally valid) Gauss-Seidel orders.
+//
+// A solver that knows only SweepOrder (solver/delassus_nlgs.hpp) calls arrange(), which is a
+// seeded shuffle of all the points (forward order with shuffle = false): the serial fallback.
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "cdbcm/body/body_store.hpp"
+#include "cdbcm/random.hpp"
+#include "cdbcm/solver/contact_row.hpp"
+#include "cdbcm/solver/detail/openmp.hpp"
+#include "cdbcm/solver/sweep/parallel_concepts.hpp"
+
+namespace cdbcm::solver::sweep {
+
+class partitioned {
+ public:
+  static constexpr std::string_view name = "partitioned";
+
+  /// parts = P, the number of parts; up to P threads work at once, each taking the next part
+  /// when done (more parts than threads tolerate a shared machine better, at the price of a
+  /// longer boundary). 0 takes the number of OpenMP threads at each partition (1 without
+  /// OpenMP), which makes the trajectory depend on OMP_NUM_THREADS: give P explicitly for runs
+  /// that must be reproducible across machines.
+  partitioned() = default;
+  explicit partitioned(std::uint32_t parts, bool shuffle = true) : requested_(parts), shuffle_(shuffle) {}
+
+  void begin_step(std::uint64_t seed) {
+    seed_ = seed;
+    whole_.reseed(seed);
+  }
+
+  void arrange(std::span<std::uint32_t> indices, int) {
+    if (!shuffle_) {
+      std::sort(indices.begin(), indices.end());
+      return;
+    }
+    shuffle(indices, whole_);
+  }
+
+  /// Builds the parts of this step (requirement (5)); allocates only while the scene grows.
+  void partition(std::span<const contact_row> rows, std::span<const std::uint32_t> active,
+                 std::span<const body::body_velocity> bodies) {
+    parts_ = requested_ > 0 ? requested_ : static_cast<std::uint32_t>(std::max(1, detail::max_threads()));
+    const auto n = static_cast<std::uint32_t>(bodies.size());
+    const auto movable = [&](body::body_index b) {
+      return bodies[b].inv_mass != 0 || bodies[b].inv_inertia != 0;
+    };
+
+    // Contact graph of the movable bodies in compressed rows; weight = active points on a body.
+    head_.assign(n + 1, 0);
+    weight_.assign(n, 0);
+    for (const std::uint32_t a : active) {
+      const contact_row& c = rows[a];
+      const bool mi = movable(c.i), mj = movable(c.j);
+      if (mi) ++weight_[c.i];
+      if (mj) ++weight_[c.j];
+      if (mi && mj) {
+        ++head_[c.i + 1];
+        ++head_[c.j + 1];
+      }
+    }
+    for (std::uint32_t b = 0; b < n; ++b) head_[b + 1] += head_[b];
+    neighbours_.resize(head_[n]);
+    fill_.assign(head_.begin(), head_.end() - 1);
+    for (const std::uint32_t a : active) {
+      const contact_row& c = rows[a];
+      if (!movable(c.i) || !movable(c.j)) continue;
+      neighbours_[fill_[c.i]++] = c.j;
+      neighbours_[fill_[c.j]++] = c.i;
+    }
+
+    // Breadth-first order of every component, each from a peripheral body (the last one reached
+    // by a first search from its lowest index), so that consecutive runs of the order are compact.
+    mark_.assign(n, unvisited);
+    order_.resize(n);
+    std::uint32_t ordered = 0;
+    std::uint64_t total_weight = 0;
+    for (body::body_index s = 0; s < n; ++s) {
+      if (mark_[s] != unvisited || !movable(s) || weight_[s] == 0) continue;
+      const std::uint32_t end = search(s, unvisited, probed, ordered);
+      const body::body_index peripheral = order_[end - 1];
+      search(peripheral, probed, placed, ordered);
+      for (std::uint32_t k = ordered; k < end; ++k) total_weight += weight_[order_[k]];
+      ordered = end;
+    }
+
+    // Consecutive runs of about total_weight / P points each.
+    part_of_.assign(n, no_part);
+    std::uint64_t running = 0;
+    std::uint32_t current = 0;
+    for (std::uint32_t k = 0; k < ordered; ++k) {
+      const body::body_index b = order_[k];
+      while (current + 1 < parts_ && running * parts_ >= (current + 1) * total_weight) ++current;
+      part_of_[b] = current;
+      running += weight_[b];
+    }
+
+    // Points by part (counting sort, storage order kept inside a part); the boundary last.
+    offsets_.assign(parts_ + 2, 0);
+    const auto slot = [&](const contact_row& c) {
+      const std::uint32_t pi = part_of_[c.i], pj = part_of_[c.j];
+      if (pi == no_part) return pj == no_part ? parts_ : pj;
+      if (pj == no_part || pj == pi) return pi;
+      return parts_;  // across the cut
+    };
+    for (const std::uint32_t a : active) ++offsets_[slot(rows[a]) + 1];
+    for (std::uint32_t k = 0; k <= parts_; ++k) offsets_[k + 1] += offsets_[k];
+    points_.resize(active.size());
+    fill_.assign(offsets_.begin(), offsets_.end() - 1);
+    for (const std::uint32_t a : active) points_[fill_[slot(rows[a])]++] = a;
+
+    generators_.resize(parts_ + 1);
+    for (std::uint32_t k = 0; k <= parts_; ++k) generators_[k].reseed(derive_seed(seed_, k));
+  }
+
+  std::uint32_t parts() const { return parts_; }
+
+  std::span<const std::uint32_t> part(std::uint32_t k, int) { return arranged(k); }
+  std::span<const std::uint32_t> boundary(int) { return arranged(parts_); }
+
+ private:
+  static constexpr std::uint8_t unvisited = 0, probed = 1, placed = 2;
+  static constexpr std::uint32_t no_part = 0xFFFFFFFFu;
+
+  static void shuffle(std::span<std::uint32_t> indices, rng& g) {
+    // Fisher-Yates with our own bounded generator, as sweep::shuffled.
+    for (std::size_t k = indices.size(); k > 1; --k) {
+      const std::uint32_t j = g.below(static_cast<std::uint32_t>(k));
+      std::swap(indices[k - 1], indices[j]);
+    }
+  }
+
+  std::span<const std::uint32_t> arranged(std::uint32_t k) {
+    const std::span<std::uint32_t> s(points_.data() + offsets_[k], offsets_[k + 1] - offsets_[k]);
+    if (shuffle_) shuffle(s, generators_[k]);
+    return s;
+  }
+
+  // Breadth-first search from s over bodies marked `from`, marking them `to` and writing them to
+  // order_ from `begin`; returns the end of what it wrote.
+  std::uint32_t search(body::body_index s, std::uint8_t from, std::uint8_t to, std::uint32_t begin) {
+    std::uint32_t tail = begin;
+    order_[tail++] = s;
+    mark_[s] = to;
+    for (std::uint32_t q = begin; q < tail; ++q) {
+      const body::body_index b = order_[q];
+      for (std::uint32_t e = head_[b]; e < head_[b + 1]; ++e) {
+        const body::body_index nb = neighbours_[e];
+        if (mark_[nb] != from) continue;
+        mark_[nb] = to;
+        order_[tail++] = nb;
+      }
+    }
+    return tail;
+  }
+
+  std::uint32_t requested_ = 0;
+  bool shuffle_ = true;
+  std::uint32_t parts_ = 1;
+  std::uint64_t seed_ = 0;
+  rng whole_{0};
+  std::vector<std::uint32_t> head_, neighbours_, fill_, weight_, order_, part_of_, offsets_, points_;
+  std::vector<std::uint8_t> mark_;
+  std::vector<rng> generators_;
+};
+
+static_assert(ParallelSweepOrder<partitioned>);
+
+}  // namespace cdbcm::solver::sweep

@@ -1,0 +1,245 @@
+#include "cdbcm/solver/sweep/partitioned.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <numeric>
+#include <set>
+#include <vector>
+
+#include "../delassus_test_problems.hpp"
+#include "cdbcm/laws/bonded_cell.hpp"
+#include "cdbcm/simulation.hpp"
+#include "cdbcm/solver/delassus_nlgs.hpp"
+#include "cdbcm/solver/natural_map_error.hpp"
+#include "cdbcm/solver/sweep/shuffled.hpp"
+#include "physics_support.hpp"
+
+namespace {
+
+using cdbcm::body::body_index;
+using cdbcm::geometry::vec2;
+using cdbcm::solver::sweep::partitioned;
+
+// A wall of nx x ny bonded unit squares of 1 cm on a plane, every pair of neighbours glued along
+// its shared side, and a heavy square falling on its top corner: a connected contact graph with
+// bonded points, wall points on the ground slot and, once the block lands, frictional points.
+struct bonded_config : cdbcm::default_config {
+  using contact_law = cdbcm::laws::bonded_cell<>;
+  using sweep_order = partitioned;
+};
+using wall_simulation = cdbcm::simulation<bonded_config>;
+
+constexpr double side = 1e-2;
+
+wall_simulation make_wall(std::uint32_t parts, int nx, int ny) {
+  cdbcm::simulation_parameters p;
+  p.time_step = 1e-4;
+  p.alert_distance = 1e-4;
+  p.verlet_skin = 1e-3;
+  p.solver.tolerance = 1e-6;
+  p.solver.max_iterations = 100;
+  p.seed = 7;
+  wall_simulation sim(p, cdbcm::laws::bonded_cell<>{.c_n = 2e3, .beta = 1, .epsilon = 1e-6, .mu = 0.4}, {},
+                      partitioned{parts});
+  sim.add_plane(cdbcm::body::plane_wall{{0, 0}, {0, 1}, {0, 0}});
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x)
+      sim.add_body(cdbcm::testing::rectangle(side, side, {(x + 0.5) * side, (y + 0.5) * side}), 2000);
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      const auto b = static_cast<body_index>(y * nx + x);
+      if (x + 1 < nx) sim.add_bond(b, b + 1, {(x + 1) * side, y * side}, {(x + 1) * side, (y + 1) * side});
+      if (y + 1 < ny) sim.add_bond(b, b + nx, {x * side, (y + 1) * side}, {(x + 1) * side, (y + 1) * side});
+    }
+  sim.add_body(cdbcm::testing::rectangle(2 * side, 2 * side, {(nx - 0.5) * side, (ny + 1.3) * side}, 0.3),
+               8000, {0, -5});
+  return sim;
+}
+
+// Everything a step leaves behind that the next one reads, as raw doubles.
+std::vector<double> snapshot(const wall_simulation& sim) {
+  std::vector<double> out;
+  for (body_index b = 0; b < sim.bodies().size(); ++b) {
+    out.push_back(sim.bodies().position(b).x());
+    out.push_back(sim.bodies().position(b).y());
+    out.push_back(sim.bodies().angle(b));
+    out.push_back(sim.bodies().velocity(b).x());
+    out.push_back(sim.bodies().velocity(b).y());
+    out.push_back(sim.bodies().omega(b));
+  }
+  for (const auto& c : sim.contacts()) {
+    out.push_back(c.r_t);
+    out.push_back(c.r_n);
+  }
+  return out;
+}
+
+std::vector<double> run(std::uint32_t parts, int steps, int* broken = nullptr) {
+  auto sim = make_wall(parts, 12, 8);
+  int b = 0;
+  for (int k = 0; k < steps; ++k) b += static_cast<int>(sim.step().broken_points);
+  if (broken) *broken = b;
+  return snapshot(sim);
+}
+
+bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](double x, double y) {
+           return std::memcmp(&x, &y, sizeof x) == 0;
+         });
+}
+
+}  // namespace
+
+TEST_SUITE("solver/sweep/partitioned") {
+  TEST_CASE("parts share no movable body and every active point is in exactly one part or the boundary") {
+    auto sim = make_wall(2, 40, 20);
+    auto few = sim.parameters().solver;
+    few.max_iterations = 5;  // the partition, not the solution, is under test
+    sim.set_solver_parameters(few);
+    sim.step();
+    const auto rows = sim.contacts();
+    std::vector<std::uint32_t> active;
+    for (std::uint32_t a = 0; a < rows.size(); ++a)
+      if (sim.contact_statuses()[a] != cdbcm::laws::contact_status::inactive) active.push_back(a);
+    REQUIRE(active.size() > 2000);
+    const auto velocities = sim.bodies().velocities();
+    const body_index ground = sim.bodies().ground();
+    for (const std::uint32_t parts : {1u, 2u, 3u}) {
+      CAPTURE(parts);
+      partitioned order{parts};
+      order.begin_step(11);
+      order.partition(rows, active, velocities);
+      REQUIRE(order.parts() == parts);
+      std::vector<int> owner(sim.bodies().size() + 1, -1);  // part that touched a movable body
+      std::multiset<std::uint32_t> seen;
+      std::size_t smallest = active.size(), largest = 0;
+      for (std::uint32_t k = 0; k < parts; ++k) {
+        const auto points = order.part(k, 0);
+        smallest = std::min(smallest, points.size());
+        largest = std::max(largest, points.size());
+        for (const std::uint32_t a : points) {
+          seen.insert(a);
+          for (const body_index b : {rows[a].i, rows[a].j}) {
+            if (b == ground) continue;
+            CHECK((owner[b] == -1 || owner[b] == static_cast<int>(k)));
+            owner[b] = static_cast<int>(k);
+          }
+        }
+      }
+      const auto boundary = order.boundary(0);
+      for (const std::uint32_t a : boundary) {
+        seen.insert(a);
+        // A boundary point joins two parts: both its bodies are movable and owned differently.
+        CHECK(rows[a].i != ground);
+        CHECK(rows[a].j != ground);
+      }
+      CHECK(std::multiset<std::uint32_t>(active.begin(), active.end()) == seen);
+      if (parts == 1) CHECK(boundary.empty());
+      // A compact cut: the parts are balanced and the boundary is a thin front (a 40 x 20 grid
+      // cut across needs about 20 bodies' worth of points, 4 per bonded side).
+      CHECK(static_cast<double>(smallest) > 0.7 * static_cast<double>(largest));
+      CHECK(boundary.size() <= 0.05 * static_cast<double>(active.size()) * (parts - 1) + 0.5);
+    }
+  }
+
+  TEST_CASE("the orders are seeded shuffles per part: the same seed repeats them, another does not") {
+    auto sim = make_wall(2, 20, 10);
+    sim.step();
+    std::vector<std::uint32_t> active(sim.contacts().size());
+    std::iota(active.begin(), active.end(), 0u);
+    const auto orders = [&](std::uint64_t seed, bool shuffle) {
+      partitioned order{2, shuffle};
+      order.begin_step(seed);
+      order.partition(sim.contacts(), active, sim.bodies().velocities());
+      std::vector<std::uint32_t> out;
+      for (int sweep = 0; sweep < 3; ++sweep) {
+        for (std::uint32_t k = 0; k < 2; ++k) {
+          const auto p = order.part(k, sweep);
+          out.insert(out.end(), p.begin(), p.end());
+        }
+        const auto b = order.boundary(sweep);
+        out.insert(out.end(), b.begin(), b.end());
+      }
+      return out;
+    };
+    CHECK(orders(3, true) == orders(3, true));
+    CHECK(orders(3, true) != orders(4, true));
+    // Unshuffled, each part keeps storage order and every sweep repeats the first.
+    const auto fixed = orders(3, false);
+    const std::size_t n = fixed.size() / 3;
+    CHECK(std::equal(fixed.begin(), fixed.begin() + n, fixed.begin() + n));
+    CHECK(fixed != orders(3, true));
+  }
+
+  TEST_CASE("a trajectory is bitwise identical for a given number of parts") {
+    int broken = 0;
+    const auto a = run(2, 12, &broken);
+    CHECK(broken > 0);  // the block breaks bonds: the steps are not trivial
+    CHECK(bitwise_equal(a, run(2, 12)));
+    // Another number of parts is another Gauss-Seidel order, hence other round-off.
+    CHECK(!bitwise_equal(a, run(3, 12)));
+  }
+
+#if defined(_OPENMP)
+  TEST_CASE("one and two OpenMP threads give the same bits for the same parts") {
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const auto one = run(2, 12);
+    omp_set_num_threads(2);
+    REQUIRE(cdbcm::solver::detail::max_threads() == 2);
+    const auto two = run(2, 12);
+    omp_set_num_threads(threads);
+    CHECK(bitwise_equal(one, two));
+  }
+#endif
+
+  TEST_CASE("partitioned sweeps solve a static wall: the plane carries its weight, nothing moves") {
+    auto sim = make_wall(2, 12, 8);
+    // Leave out the falling block: only the wall itself.
+    sim.bodies().velocities()[sim.bodies().size() - 1].vy = 0;
+    auto parameters = sim.parameters().solver;
+    parameters.tolerance = 1e-9;
+    parameters.max_iterations = 5000;
+    sim.set_solver_parameters(parameters);
+    cdbcm::step_report r;
+    for (int k = 0; k < 5; ++k) r = sim.step();
+    CHECK(r.solve.converged);
+    double weight = 0;
+    for (body_index b = 0; b + 1 < sim.bodies().size(); ++b) weight += sim.bodies().mass(b) * 9.81;
+    double plane = 0;
+    for (body_index b = 0; b + 1 < sim.bodies().size(); ++b)
+      plane += cdbcm::testing::impulse_on(sim, b, sim.bodies().ground(), {0, 1});
+    CHECK(plane / sim.parameters().time_step == doctest::Approx(weight).epsilon(1e-6));
+    for (body_index b = 0; b + 1 < sim.bodies().size(); ++b)
+      CHECK(std::abs(sim.bodies().velocity(b).y()) < 1e-9);
+  }
+
+  TEST_CASE("a solver that knows only SweepOrder gets a seeded shuffle: the Delassus NLGS converges") {
+    cdbcm::rng g(5);
+    cdbcm::solver::delassus_nlgs_options o;
+    o.tolerance = 1e-10;
+    for (int trial = 0; trial < 20; ++trial) {
+      const auto c = cdbcm::test::construct(g, 2 + g.below(10), 0.5);
+      const auto result = cdbcm::solver::solve_delassus_nlgs(c.p, o, partitioned{2});
+      CHECK(result.converged);
+      CHECK(cdbcm::solver::natural_map_error(c.p, result.r) <= 1e-10);
+    }
+    std::vector<std::uint32_t> a(50), b(50);
+    std::iota(a.begin(), a.end(), 0u);
+    b = a;
+    partitioned p{2}, q{2}, forward{2, false};
+    p.begin_step(9);
+    q.begin_step(9);
+    p.arrange(a, 0);
+    q.arrange(b, 0);
+    CHECK(a == b);
+    CHECK(!std::is_sorted(a.begin(), a.end()));
+    forward.begin_step(9);
+    forward.arrange(a, 0);
+    CHECK(std::is_sorted(a.begin(), a.end()));
+  }
+}
