@@ -156,7 +156,13 @@ class partitioned {
 
   std::span<const std::uint32_t> arranged(std::uint32_t k) {
     const std::span<std::uint32_t> s(points_.data() + offsets_[k], offsets_[k + 1] - offsets_[k]);
-    if (shuffle_) shuffle(s, generators_[k]);
+    if (shuffle_) {
+      // The generators of all parts share cache lines: shuffling with a local copy keeps the
+      // threads from writing the same line at every draw (false sharing).
+      rng g = generators_[k];
+      shuffle(s, g);
+      generators_[k] = g;
+    }
     return s;
   }
 
