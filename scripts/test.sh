@@ -16,8 +16,13 @@ echo "== Release tests"
 ctest --test-dir build/release -j "$jobs" --output-on-failure --timeout 900
 
 echo "== Benchmark smoke run"
-build/release/benchmarks/cdbcm_bench --benchmark_min_time=0.001 >/dev/null
-echo "cdbcm_bench: every registered case ran"
+# Every case runs once, except the whole-scene studies with fixed iteration counts (the
+# parallel-sweep comparison, the 1e5-cell scaling step, bonded versus welded cells): minutes
+# each, they are run as docs/performance.md says, not in CI.
+heavy='parallel_sweep|scaling/7000|compare_cells'
+build/release/benchmarks/cdbcm_bench --benchmark_min_time=0.001 --benchmark_filter="-$heavy" >/dev/null
+echo "cdbcm_bench: every registered case ran but the $(build/release/benchmarks/cdbcm_bench \
+  --benchmark_list_tests --benchmark_filter="$heavy" | wc -l) whole-scene studies ($heavy)"
 
 echo "== Sanitizer build (ASan + UBSan)"
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDBCM_SANITIZE=ON \

@@ -156,7 +156,7 @@ inline bool residuals_converged(solve_report& report, const sweep_sums& sums, bo
 
 /// Work arrays of the solver, kept between steps so that a step allocates nothing once sized.
 struct nlgs_workspace {
-  std::vector<std::uint32_t> order;
+  std::vector<std::uint32_t> order;           ///< the points in the order of the current sweep
   std::vector<laws::velocity2> settled;       ///< each point's relative velocity right after its last solve
   std::vector<detail::sweep_sums> part_sums;  ///< per part of a parallel sweep order
 };

@@ -4,19 +4,6 @@
 // which dispatches on this concept) sweeps the parts concurrently and then, on one thread, the
 // boundary points that join two parts. SweepOrder alone cannot do this: arrange() sees only
 // indices, not the bodies a point couples.
-// Requirements, besides SweepOrder's (1)-(4):
-//  (5) order.partition(rows, active, bodies) is called once per step, after begin_step and before
-//      the first sweep, with the step's rows, the active point indices and the body velocities
-//      (a body with zero inverse mass and zero inverse inertia is immovable: the solver never
-//      writes it, so points sharing only such a body do not conflict).
-//  (6) order.parts() is the number P >= 1 of parts of the last partition.
-//  (7) order.part(k, sweep), k in [0, P), is called once per sweep and part, possibly for
-//      different k at the same time, and returns the points of part k in the order to visit
-//      them; no movable body is touched by points of two different parts; it may not allocate.
-//  (8) order.boundary(sweep) is called once per sweep after every part and returns the active
-//      points that are in no part; every active point is in exactly one part or the boundary.
-//  (9) The partition and the orders depend only on the inputs, the seed and P, never on the
-//      number of threads that run the parts, so that a trajectory is reproducible for a given P.
 
 #include <concepts>
 #include <cstdint>
@@ -28,6 +15,20 @@
 
 namespace cdbcm::solver::sweep {
 
+/// A SweepOrder whose points can be swept by several threads at once.
+/// Requirements, besides SweepOrder's (1)-(4):
+///  (5) order.partition(rows, active, bodies) is called once per step, after begin_step and before
+///      the first sweep, with the step's rows, the active point indices and the body velocities
+///      (a body with zero inverse mass and zero inverse inertia is immovable: the solver never
+///      writes it, so points sharing only such a body do not conflict).
+///  (6) order.parts() is the number P >= 1 of parts of the last partition.
+///  (7) order.part(k, sweep), k in [0, P), is called once per sweep and part, possibly for
+///      different k at the same time, and returns the points of part k in the order to visit
+///      them; no movable body is touched by points of two different parts; it may not allocate.
+///  (8) order.boundary(sweep) is called once per sweep after every part and returns the active
+///      points that are in no part; every active point is in exactly one part or the boundary.
+///  (9) The partition and the orders depend only on the inputs, the seed and P, never on the
+///      number of threads that run the parts, so that a trajectory is reproducible for a given P.
 template <class S>
 concept ParallelSweepOrder = SweepOrder<S> &&
     requires(S& order, const S& c, std::span<const contact_row> rows, std::span<const std::uint32_t> active,

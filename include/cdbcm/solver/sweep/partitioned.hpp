@@ -36,23 +36,29 @@
 
 namespace cdbcm::solver::sweep {
 
+/// Partitioned Gauss-Seidel (models ParallelSweepOrder): P parts of the contact graph sharing no
+/// movable body, swept concurrently, then the boundary points on one thread (see the file comment).
 class partitioned {
  public:
+  /// Requirement (2) of SweepOrder.
   static constexpr std::string_view name = "partitioned";
 
+  /// P = 0 (see the next constructor).
+  partitioned() = default;
   /// parts = P, the number of parts; up to P threads work at once, each taking the next part
   /// when done (more parts than threads tolerate a shared machine better, at the price of a
   /// longer boundary). 0 takes the number of OpenMP threads at each partition (1 without
   /// OpenMP), which makes the trajectory depend on OMP_NUM_THREADS: give P explicitly for runs
   /// that must be reproducible across machines.
-  partitioned() = default;
   explicit partitioned(std::uint32_t parts, bool shuffle = true) : requested_(parts), shuffle_(shuffle) {}
 
+  /// Requirement (3): the step's partition orders and shuffles come from this seed.
   void begin_step(std::uint64_t seed) {
     seed_ = seed;
     whole_.reseed(seed);
   }
 
+  /// Requirement (4), the serial fallback: a seeded shuffle of every point (sorted if !shuffle).
   void arrange(std::span<std::uint32_t> indices, int) {
     if (!shuffle_) {
       std::sort(indices.begin(), indices.end());
@@ -137,9 +143,12 @@ class partitioned {
     for (std::uint32_t k = 0; k <= parts_; ++k) generators_[k].reseed(derive_seed(seed_, k));
   }
 
+  /// Requirement (6): the number of parts of the last partition.
   std::uint32_t parts() const { return parts_; }
 
+  /// Requirement (7): the points of part k in this sweep's order.
   std::span<const std::uint32_t> part(std::uint32_t k, int) { return arranged(k); }
+  /// Requirement (8): the points across the cuts, in this sweep's order.
   std::span<const std::uint32_t> boundary(int) { return arranged(parts_); }
 
  private:
