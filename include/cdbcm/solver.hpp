@@ -1,0 +1,17 @@
+#pragma once
+// Module header: every public header of cdbcm/solver/, the body-level NLGS, the sweep orders, the
+// Delassus-level NLGS and its natural-map error. Kept complete by tests/static/umbrella_check.cmake.
+
+#include "cdbcm/solver/contact_row.hpp"
+#include "cdbcm/solver/delassus.hpp"
+#include "cdbcm/solver/delassus_nlgs.hpp"
+#include "cdbcm/solver/natural_map_error.hpp"
+#include "cdbcm/solver/nlgs.hpp"
+#include "cdbcm/solver/parameters.hpp"
+#include "cdbcm/solver/sweep/alternating.hpp"
+#include "cdbcm/solver/sweep/concepts.hpp"
+#include "cdbcm/solver/sweep/forward.hpp"
+#include "cdbcm/solver/sweep/parallel_concepts.hpp"
+#include "cdbcm/solver/sweep/partitioned.hpp"
+#include "cdbcm/solver/sweep/shuffled.hpp"
+#include "cdbcm/solver/warm_start.hpp"
