@@ -25,6 +25,7 @@ done
 
 packages=(
   g++ cmake make                       # toolchain
+  clang                                # second compiler: CI checks the physics under both
   libeigen3-dev libboost-dev           # library dependencies
   doctest-dev libbenchmark-dev         # tests and benchmarks
   nlohmann-json3-dev                   # config and manifest files of the programs

@@ -329,7 +329,12 @@ int main(int argc, char** argv) {
 #else
                            {"assertions", true},
 #endif
-                           {"fp_contract", "off"}};
+#ifdef CDBCM_BUILD_FP_CONTRACT
+                           {"fp_contract", CDBCM_BUILD_FP_CONTRACT},
+                           {"cxx_flags", CDBCM_BUILD_CXX_FLAGS}};
+#else
+                           {"fp_contract", "unknown"}};
+#endif
       io::write_file_atomically(opt.output_dir / "manifest.json", manifest.dump(2) + "\n");
     }
 

@@ -67,7 +67,7 @@ void BM_voronoi_cell_15(benchmark::State& state) {
   const auto parent = cdbcm::geometry::regular_polygon(5, 2.5e-3, 0.3);
   std::vector<vec2> seeds;
   while (seeds.size() < 15) {
-    const vec2 s(g.uniform(-1.25e-3, 1.25e-3), g.uniform(-1.25e-3, 1.25e-3));
+    const vec2 s{g.uniform(-1.25e-3, 1.25e-3), g.uniform(-1.25e-3, 1.25e-3)};
     if (parent.contains(s)) seeds.push_back(s);
   }
   const double scale = cdbcm::geometry::clip_length_scale(parent.vertices());

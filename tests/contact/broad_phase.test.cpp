@@ -46,7 +46,7 @@ scene random_scene(cdbcm::rng& g, std::size_t n, std::size_t large, double fill 
   const double area = static_cast<double>(n) * 3.14159 * 1.08 / fill + static_cast<double>(large) * 1256;
   const double side = std::sqrt(area);
   for (std::size_t k = 0; k < n + large; ++k) {
-    s.centres.emplace_back(g.uniform(-side / 2, side / 2), g.uniform(0, side));
+    s.centres.push_back(vec2{g.uniform(-side / 2, side / 2), g.uniform(0, side)});
     s.radii.push_back(g.uniform(0.5, 1.5));
   }
   // Scatter the large ones over the index range so that they pair with lower and higher indices.
@@ -91,7 +91,7 @@ TEST_SUITE("contact/broad_phase") {
     SUBCASE("log-uniform radii over three decades: half the bodies are large") {
       scene s;
       for (int k = 0; k < 800; ++k) {
-        s.centres.emplace_back(g.uniform(0, 300), g.uniform(0, 300));
+        s.centres.push_back(vec2{g.uniform(0, 300), g.uniform(0, 300)});
         s.radii.push_back(std::pow(10.0, g.uniform(-1, 2)));
       }
       CHECK(bp.find_pairs(s.centres, s.radii, 0.3) == brute_force(s, 0.3));
@@ -100,7 +100,7 @@ TEST_SUITE("contact/broad_phase") {
     SUBCASE("a few bodies spread over a huge area: the grid stays small") {
       scene s;
       for (int k = 0; k < 200; ++k) {
-        s.centres.emplace_back(g.uniform(-1e6, 1e6), g.uniform(-1e3, 1e3));
+        s.centres.push_back(vec2{g.uniform(-1e6, 1e6), g.uniform(-1e3, 1e3)});
         s.radii.push_back(g.uniform(0.5, 1.5) * (k % 3 == 0 ? 1e3 : 1.0));
       }
       s.centres[5] = s.centres[6] + vec2(1, 0);
@@ -114,7 +114,7 @@ TEST_SUITE("contact/broad_phase") {
         line.radii.push_back(0.5);
         point.centres.emplace_back(1, 2);
         point.radii.push_back(k % 2 ? 0.0 : 1.0);
-        zero.centres.emplace_back(g.uniform(0, 10), g.uniform(0, 10));
+        zero.centres.push_back(vec2{g.uniform(0, 10), g.uniform(0, 10)});
         zero.radii.push_back(0);
       }
       CHECK(bp.find_pairs(line.centres, line.radii, 0.0) == brute_force(line, 0.0));
@@ -267,13 +267,13 @@ TEST_SUITE("contact/broad_phase") {
     const double alert = 0.05, skin = 0.3;
     verlet_list list(alert, skin);
     std::vector<vec2> velocity(s.centres.size());
-    for (auto& v : velocity) v = vec2(g.uniform(-1, 1), g.uniform(-1, 1));
+    for (auto& v : velocity) v = vec2{g.uniform(-1, 1), g.uniform(-1, 1)};
     const double dt = 0.01;  // |v| dt <= 0.014: many updates between rebuilds
     std::size_t missing = 0, checked = 0;
     for (int step = 0; step < 200; ++step) {
       for (std::size_t k = 0; k < s.centres.size(); ++k) {
         s.centres[k] += dt * velocity[k];
-        velocity[k] += vec2(g.uniform(-0.3, 0.3), g.uniform(-0.3, 0.3));
+        velocity[k] += vec2{g.uniform(-0.3, 0.3), g.uniform(-0.3, 0.3)};
         velocity[k] = velocity[k].cwiseMax(vec2(-1, -1)).cwiseMin(vec2(1, 1));
       }
       list.update(s.centres, s.radii);

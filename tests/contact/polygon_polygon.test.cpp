@@ -272,7 +272,7 @@ TEST_SUITE("contact/polygon_polygon") {
       const pair_manifold m0 = collide_polygons(s.a.view(), s.b.view(), alert);
       REQUIRE(m0.count > 0);
       for (int trial = 0; trial < 20; ++trial) {
-        const vec2 shift(g.uniform(-10, 10), g.uniform(-10, 10));
+        const vec2 shift{g.uniform(-10, 10), g.uniform(-10, 10)};  // braces: drawn in order
         const double angle = g.uniform(-std::numbers::pi, std::numbers::pi);
         const auto rot = cdbcm::geometry::rotation(angle);
         const auto a = s.a.transformed(shift, angle), b = s.b.transformed(shift, angle);

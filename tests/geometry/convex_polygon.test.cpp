@@ -57,7 +57,7 @@ TEST_SUITE("geometry/convex_polygon") {
     cdbcm::rng g(7);
     const auto p = cdbcm::geometry::regular_polygon(7, 1.0, 0.1);
     for (int k = 0; k < 50; ++k) {
-      const vec2 shift(g.uniform(-100, 100), g.uniform(-100, 100));
+      const vec2 shift{g.uniform(-100, 100), g.uniform(-100, 100)};  // braces: drawn in order
       const double angle = g.uniform(-10, 10);
       const auto q = p.transformed(shift, angle);
       CHECK(q.area() == doctest::Approx(p.area()).epsilon(1e-11));

@@ -58,7 +58,7 @@ std::vector<vec2> random_set(cdbcm::rng& g, std::size_t n, int shape, const vec2
         pts.push_back(cdbcm::geometry::testing::in_disk(g, center, size));
         break;
       case 1:
-        pts.push_back(center + vec2(g.uniform(-size, size), 1e-7 * size * g.uniform(-1, 1)));
+        pts.push_back(center + vec2{g.uniform(-size, size), 1e-7 * size * g.uniform(-1, 1)});
         break;
       case 2: {
         const double phi = g.uniform(0, 2 * std::numbers::pi);
@@ -132,7 +132,7 @@ TEST_SUITE("geometry/enclosing_circle") {
       const std::size_t n = 3 + g.below(58);
       const int shape = set % 5;
       const double size = cdbcm::geometry::testing::log_uniform(g, 1e-4, 1.0);
-      const vec2 center = size * vec2(g.uniform(-100, 100), g.uniform(-100, 100));
+      const vec2 center = size * vec2{g.uniform(-100, 100), g.uniform(-100, 100)};
       const auto pts = random_set(g, n, shape, center, size);
       const circle c = smallest_enclosing_circle(pts, static_cast<std::uint64_t>(set));
       CAPTURE(set);

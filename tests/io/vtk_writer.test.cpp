@@ -206,7 +206,10 @@ TEST_CASE("cell data of a polygon frame round-trips bitwise through strtod") {
   const std::string doc = slurp(file);
   const std::size_t cell_data = doc.find("<CellData");
   REQUIRE(cell_data != std::string::npos);
-  for (const auto& [name, values] : frame.scalars) {
+  for (const auto& scalar : frame.scalars) {
+    // Not a structured binding: Clang 14 cannot capture one in CAPTURE's lambda.
+    const auto& name = scalar.first;
+    const auto& values = scalar.second;
     CAPTURE(name);
     check_same_bits(numbers(data_array_text(doc, "Name=\"" + name + "\"", cell_data)), values);
   }
@@ -236,7 +239,10 @@ TEST_CASE("a line frame is well-formed PolyData with one two-point line per entr
   check_same_bits(numbers(data_array_text(doc, "NumberOfComponents=\"3\"", doc.find("<Points>"))),
                   {frame.x0[0], frame.y0[0], 0, frame.x1[0], frame.y1[0], 0,  //
                    frame.x0[1], frame.y0[1], 0, frame.x1[1], frame.y1[1], 0});
-  for (const auto& [name, values] : frame.scalars) {
+  for (const auto& scalar : frame.scalars) {
+    // Not a structured binding: Clang 14 cannot capture one in CAPTURE's lambda.
+    const auto& name = scalar.first;
+    const auto& values = scalar.second;
     CAPTURE(name);
     check_same_bits(numbers(data_array_text(doc, "Name=\"" + name + "\"")), values);
   }

@@ -44,8 +44,11 @@ void fill_box(Sim& sim, int n, std::uint64_t seed) {
   for (int k = 0; k < n; ++k) {
     const vec2 c((k % per_row - 0.5 * (per_row - 1)) * pitch, 0.004 + (k / per_row) * pitch);
     const int sides = 3 + static_cast<int>(g.below(6));
-    sim.add_body(geometry::regular_polygon(sides, g.uniform(4e-3, 6e-3), g.uniform(0, 6.3), c), 2030,
-                 {g.uniform(-0.2, 0.2), g.uniform(-0.2, 0.2)}, g.uniform(-5, 5));
+    // One draw per declaration: the order of evaluation of function arguments is unspecified
+    // (GCC and Clang differ), and the scene must be the same under every compiler.
+    const double size = g.uniform(4e-3, 6e-3), angle = g.uniform(0, 6.3);
+    const double vx = g.uniform(-0.2, 0.2), vy = g.uniform(-0.2, 0.2), omega = g.uniform(-5, 5);
+    sim.add_body(geometry::regular_polygon(sides, size, angle, c), 2030, {vx, vy}, omega);
   }
 }
 }  // namespace

@@ -155,7 +155,7 @@ class body_store {
     for (std::uint32_t k = 0; k < n; ++k) world_vertices_[off + k] = rot * local_vertices_[off + k] + x;
     for (std::uint32_t k = 0; k < n; ++k) {
       const geometry::vec2 e = world_vertices_[off + (k + 1) % n] - world_vertices_[off + k];
-      world_normals_[off + k] = geometry::vec2(e.y(), -e.x()).normalized();
+      world_normals_[off + k] = geometry::edge_unit_normal(e);
     }
   }
 

@@ -59,8 +59,7 @@ class convex_polygon {
   vec2 edge(std::size_t k) const { return vertices_[(k + 1) % size()] - vertices_[k]; }
   /// Outward unit normal of edge k.
   vec2 edge_normal(std::size_t k) const {
-    const vec2 e = edge(k);
-    return vec2(e.y(), -e.x()).normalized();
+    return edge_unit_normal(edge(k));
   }
 
   /// Area (m^2).

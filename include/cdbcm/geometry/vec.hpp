@@ -34,6 +34,21 @@ inline mat2 rotation(double phi) {
   return m;
 }
 
+/// The outward unit normal (e_y, -e_x)/|e| of an edge e of a counter-clockwise polygon (m -> 1).
+/// Written out in scalars on purpose, instead of Eigen's `vec2(e.y(), -e.x()).normalized()`:
+/// GCC 12.2 at -O2 with AVX-512VL (`-march=native` on a Xeon of this project's machines) compiled
+/// that expression inside a loop over a polygon's edges into code that divided only the x
+/// component by |e|, so every normal had the wrong length and direction and the narrow phase
+/// reported overlaps between bodies that were apart (docs/decisions.md, "Physics independent of
+/// the compiler's flags"). Same operations, same rounding as the Eigen form where that one is
+/// compiled right: |e| = sqrt(e_x^2 + e_y^2), then one division per component. The caller
+/// guarantees |e| > 0 (a validated polygon has no edge of zero length).
+inline vec2 edge_unit_normal(const vec2& e) {
+  const double ex = e.x(), ey = e.y();
+  const double length = std::sqrt(ey * ey + ex * ex);
+  return vec2(ey / length, -ex / length);
+}
+
 inline bool is_finite(const vec2& p) {
   return std::isfinite(p.x()) && std::isfinite(p.y());
 }

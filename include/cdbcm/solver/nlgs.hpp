@@ -194,7 +194,9 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
     order.partition(rows, active, bodies);
     const std::uint32_t parts = order.parts();
     work.part_sums.resize(parts);
-    const int threads = std::max(1, std::min(static_cast<int>(parts), detail::max_threads()));
+    // Unused where OpenMP is not found (the pragma that reads it vanishes).
+    [[maybe_unused]] const int threads =
+        std::max(1, std::min(static_cast<int>(parts), detail::max_threads()));
     bool stop = false;
     // One parallel region per solve; per sweep, a barrier after the parts and one after the
     // boundary (the end of `single`), which also publishes `stop` to every thread. Parts are
