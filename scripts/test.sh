@@ -24,6 +24,27 @@ build/release/benchmarks/cdbcm_bench --benchmark_min_time=0.001 --benchmark_filt
 echo "cdbcm_bench: every registered case ran but the $(build/release/benchmarks/cdbcm_bench \
   --benchmark_list_tests --benchmark_filter="$heavy" | wc -l) whole-scene studies ($heavy)"
 
+# The physics must not depend on the compiler or its flags (docs/decisions.md): the whole suite
+# again with GCC at -march=native -ffp-contract=fast, then with Clang. Benchmarks and examples
+# are left out of these two builds (they add compile time and no physics check).
+phase_start=$(date +%s)
+echo "== GCC -march=native -ffp-contract=fast build"
+cmake -S . -B build/native -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-march=native -DCDBCM_FP_CONTRACT=fast \
+  -DCDBCM_WARNINGS_AS_ERRORS=ON -DCDBCM_BUILD_BENCHMARKS=OFF -DCDBCM_BUILD_EXAMPLES=OFF >/dev/null
+cmake --build build/native -j "$jobs"
+echo "== GCC -march=native -ffp-contract=fast tests"
+ctest --test-dir build/native -j "$jobs" --output-on-failure --timeout 900 -LE consumers
+echo "== GCC -march=native -ffp-contract=fast: $(( $(date +%s) - phase_start )) s"
+
+phase_start=$(date +%s)
+echo "== Clang build"
+cmake -S . -B build/clang -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
+  -DCDBCM_WARNINGS_AS_ERRORS=ON -DCDBCM_BUILD_BENCHMARKS=OFF -DCDBCM_BUILD_EXAMPLES=OFF >/dev/null
+cmake --build build/clang -j "$jobs"
+echo "== Clang tests"
+ctest --test-dir build/clang -j "$jobs" --output-on-failure --timeout 900 -LE consumers
+echo "== Clang: $(( $(date +%s) - phase_start )) s"
+
 echo "== Sanitizer build (ASan + UBSan)"
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCDBCM_SANITIZE=ON \
   -DCDBCM_BUILD_BENCHMARKS=OFF -DCDBCM_BUILD_EXAMPLES=OFF -DCDBCM_BUILD_APPS=OFF >/dev/null
@@ -31,6 +52,8 @@ cmake --build build/asan -j "$jobs"
 echo "== Sanitizer tests"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan -j "$jobs" --output-on-failure --timeout 1800 -LE consumers \
-  -E "cascading flow with a stable angle"  # a 2-revolution drum run: minutes in Release, too slow here
+  -E "cascading flow with a stable angle|build independence"
+# Left out under the sanitizers: a 2-revolution drum run (minutes in Release, too slow here) and the
+# build-independence scenes, which compare builds of the Release kind and run above three times.
 
 echo "== all tests passed in $(( $(date +%s) - start )) s"

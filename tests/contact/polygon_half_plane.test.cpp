@@ -50,7 +50,7 @@ TEST_SUITE("contact/polygon_half_plane") {
     CHECK(out[0].feature == 0);
   }
 
-  TEST_CASE("penetration gives a negative gap; vertices beyond the alert distance are skipped") {
+  TEST_CASE("penetration gives a negative gap, vertices beyond the alert distance are skipped") {
     const auto sq = box(0, -0.01, 1, 1);
     std::vector<contact_point> out;
     REQUIRE(collide_polygon_half_plane(sq.view(), {0, 0}, {0, 1}, 0.5, out) == 2);

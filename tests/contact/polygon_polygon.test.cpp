@@ -229,7 +229,7 @@ TEST_SUITE("contact/polygon_polygon") {
     }
   }
 
-  TEST_CASE("separated beyond the alert distance: no point; just inside: points") {
+  TEST_CASE("separated beyond the alert distance: no point, just inside: points") {
     const double alert = 1e-2;
     const auto a = box(0, 0, 1, 1);
     CHECK(collide_polygons(a.view(), box(0, 1 + 1.01 * alert, 1, 2).view(), alert).count == 0);

@@ -31,7 +31,7 @@ void check_cohesive(double w_tt, double w_tn, double w_nn, double b_t, double b_
 }  // namespace
 
 TEST_SUITE("laws/cohesive_local_solver") {
-  TEST_CASE("a pull below the tensile threshold is carried rigidly; above it the point opens at -N_c") {
+  TEST_CASE("a pull below the tensile threshold is carried rigidly, above it the point opens at -N_c") {
     // Diagonal block: the stick impulse is -b / W.
     const shear_envelope shear{1.0, 0.4};
     const auto below = solve_cohesive_local(1, 0, 2, 0, 1.0, 1.0, shear);  // needs R_n = -0.5 > -1

@@ -114,7 +114,7 @@ TEST_SUITE("physics/conservation") {
     }
   }
 
-  TEST_CASE("same inputs and seed give a bitwise identical trajectory; another seed does not") {
+  TEST_CASE("same inputs and seed give a bitwise identical trajectory, another seed does not") {
     auto run = [](std::uint64_t seed) {
       simulation_parameters p;
       p.time_step = 2e-4;

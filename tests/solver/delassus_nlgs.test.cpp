@@ -255,8 +255,11 @@ TEST_SUITE("solver/delassus_nlgs") {
   TEST_CASE("sweeps and residual evaluations allocate nothing") {
     {  // control: the counter does see allocations
       const long before = allocations.load();
-      std::vector<int> v(100);
+      // A direct call: Clang may elide the allocation of a new-expression (or of a vector that is
+      // never read), which would make this control fail for the wrong reason.
+      void* p = ::operator new(100 * sizeof(int));
       CHECK(allocations.load() > before);
+      ::operator delete(p);
     }
     const auto f = cdbcm::io::read_fc2d(data_dir / "fc2d_granularflowonwall_02020_00213.dat");
     for (const auto update : {velocity_update::incremental, velocity_update::row_recompute}) {

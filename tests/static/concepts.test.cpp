@@ -145,7 +145,8 @@ struct law_without_validate {  // (6)
 static_assert(!ContactLaw<law_without_validate>);
 
 struct law_without_default_constructor {  // (1)
-  static constexpr std::string_view name = "law_without_default_constructor";
+  [[maybe_unused]] static constexpr std::string_view name =
+      "law_without_default_constructor";  // never read: (1) fails first
   struct point_state {};
   explicit law_without_default_constructor(double m) : mu(m) {}
   bool is_active(const local_problem&, const point_state&) const { return true; }
@@ -228,7 +229,8 @@ struct sweep_arranging_a_vector {  // (4): would have to allocate, and cannot ta
 static_assert(!SweepOrder<sweep_arranging_a_vector>);
 
 struct sweep_not_copyable {  // (1)
-  static constexpr std::string_view name = "sweep_not_copyable";
+  [[maybe_unused]] static constexpr std::string_view name =
+      "sweep_not_copyable";  // never read: (1) fails first
   sweep_not_copyable() = default;
   sweep_not_copyable(const sweep_not_copyable&) = delete;
   sweep_not_copyable& operator=(const sweep_not_copyable&) = delete;

@@ -66,7 +66,7 @@ TEST_SUITE("tessellation/lattice") {
     CHECK(hexagons > 20 * 200);
   }
 
-  TEST_CASE("lattice is voronoi at alpha = 1; the seed sets orientation and offset") {
+  TEST_CASE("lattice is voronoi at alpha = 1, the seed sets orientation and offset") {
     cdbcm::rng g(13);
     for (int n = 0; n < 20; ++n) {
       const auto parent = t::random_pentagon(g);
