@@ -145,6 +145,19 @@ nlohmann::json report_json(const mill::mill_derived& d, const mill::build_report
   j["settle_time"] = r.settle_time;
   j["settle_steps"] = r.settle_steps;
   j["settle_kinetic_ratio"] = r.settle_kinetic_ratio;
+  j["placement_fraction"] = r.placement_fraction;
+  j["placement_lid"] = r.placement_lid;
+  j["placement_passes"] = r.placement_passes;
+  j["bed_surface"] = r.bed_surface;
+  j["bed_level"] = r.bed_level;
+  j["bed_packing_fraction"] = r.bed_packing_fraction;
+  j["bed_filling_degree"] = r.bed_filling_degree;
+  // J = (V_b + V_p) / (phi A_drum) with the measured phi instead of 0.8.
+  j["filling_degree_measured"] = r.bed_packing_fraction > 0
+                                     ? (r.ball_area + r.powder_area) / (r.bed_packing_fraction * d.drum_area)
+                                     : 0.0;
+  j["max_overlap"] = r.max_overlap;
+  j["max_wall_overlap"] = r.max_wall_overlap;
   return j;
 }
 

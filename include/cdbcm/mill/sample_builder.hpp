@@ -1,8 +1,8 @@
 #pragma once
 // Builds the initial state of a ball-mill run from a mill_config (physics.md sections 5.1 and 6):
-//   1. place the balls and rigid pentagons in the drum without overlap, on square lattices
-//      (balls on the lowest slots in random order, pentagons around and above them), pentagon
-//      sizes drawn uniform by area fraction until the powder area V_p is reached;
+//   1. draw the pentagon sizes uniform by area fraction until the powder area V_p is reached, then
+//      place the balls and pentagons without overlap, mixed at random in the lower part of the
+//      drum, by growing their circumscribed discs to size (packing.hpp, docs/mill.md);
 //   2. settle them under gravity with the drum at rest until the kinetic energy is a small
 //      fraction of the potential energy released (or settle_max_time), as rigid bodies;
 //   3. tessellate every pentagon in place into bonded cells that inherit its rigid motion, and
@@ -23,6 +23,7 @@
 #include "cdbcm/geometry/regular_polygon.hpp"
 #include "cdbcm/laws/bonded_cell.hpp"
 #include "cdbcm/mill/mill_config.hpp"
+#include "cdbcm/mill/packing.hpp"
 #include "cdbcm/random.hpp"
 #include "cdbcm/simulation.hpp"
 #include "cdbcm/tessellation/concepts.hpp"
@@ -51,6 +52,17 @@ struct build_report {
   double d0_number_mean = 0;        ///< measured on the tessellated sample (m)
   double d0_area_weighted = 0;      ///< m
   double s0 = 0;                    ///< initial specific surface P0 / A_p (1/m)
+  // Placement (packing.hpp): the discs circumscribing the bodies in the region below the lid.
+  double placement_fraction = 0;       ///< disc area over the area of the placement region
+  double placement_lid = 0;            ///< top of the placement region (m, drum centre at 0)
+  std::uint32_t placement_passes = 0;  ///< relaxation passes of the growth
+  // The bed at the end of settling (placement only without settling), measure_bed().
+  double bed_surface = 0;           ///< free-surface height y_s (m, drum centre at 0)
+  double bed_level = 0;             ///< top of the measuring segment, y_s - largest body diameter (m)
+  double bed_packing_fraction = 0;  ///< solid area over the drum segment below bed_level
+  double bed_filling_degree = 0;    ///< drum segment below y_s over the drum area
+  double max_overlap = 0;           ///< deepest penetration between two bodies (m)
+  double max_wall_overlap = 0;      ///< deepest protrusion through the drum wall (m)
 };
 
 /// Settling stops once E_kin is below this fraction of the potential energy released.
@@ -119,62 +131,63 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
   const double radius = 0.5 * c.drum.diameter;
   rng g(derive_seed(c.seed, 1));
 
-  // 1. Placement on square lattices.
+  // 1. Dense placement (packing.hpp): the sizes first, then the discs that circumscribe the balls
+  //    and pentagons grown to size at random in the lower part of the drum, balls and powder mixed.
   struct body_plan {
-    geometry::convex_polygon shape;
+    double diameter;  // circumscribed (m)
     bool ball;
   };
   std::vector<body_plan> plan;
-  const auto slots = [&](double pitch) {
-    std::vector<geometry::vec2> out;
-    for (double y = -radius + 0.5 * pitch; y < radius - 0.5 * pitch; y += pitch)
-      for (double x = -radius + 0.5 * pitch; x < radius - 0.5 * pitch; x += pitch)
-        if (std::hypot(x, y) < radius - 0.5 * pitch) out.emplace_back(x, y);
-    return out;
-  };
-  std::vector<geometry::vec2> ball_centres;
-  if (d.balls > 0) {
-    const double pitch = c.balls.diameter * 1.05;
-    std::vector<geometry::vec2> s = slots(pitch);
-    if (static_cast<int>(s.size()) < d.balls)
-      throw input_error("balls.count", std::to_string(d.balls) + " balls of " +
-                                           cdbcm::detail::format_value(c.balls.diameter) +
-                                           " m do not fit in the drum: it holds " + std::to_string(s.size()) +
-                                           " on the placement lattice (short by " +
-                                           std::to_string(d.balls - static_cast<int>(s.size())) + ")");
-    // The lowest 2 N_b slots (or all), shuffled, so that the balls start mixed with the powder.
-    const std::size_t pool = std::min(s.size(), static_cast<std::size_t>(2 * d.balls));
-    for (std::size_t k = pool - 1; k > 0; --k) std::swap(s[k], s[g.below(k + 1)]);
-    for (int k = 0; k < d.balls; ++k) {
-      ball_centres.push_back(s[k]);
-      plan.push_back(
-          {geometry::regular_polygon(c.balls.sides, c.balls.diameter, g.uniform(0, 1), s[k]), true});
-    }
-  }
-  const double pitch = c.powder.d_max * 1.08;
-  // The powder slots clear of the balls, bottom up.
-  std::vector<geometry::vec2> s;
-  for (const auto& p : slots(pitch)) {
-    const bool blocked = std::any_of(ball_centres.begin(), ball_centres.end(), [&](const geometry::vec2& b) {
-      return (p - b).norm() < 0.5 * (c.balls.diameter + pitch) * 1.02;
-    });
-    if (!blocked) s.push_back(p);
-  }
+  for (int k = 0; k < d.balls; ++k) plan.push_back({c.balls.diameter, true});
   double placed_area = 0;
-  std::size_t slot = 0;
   while (placed_area < c.powder.area) {
-    if (slot >= s.size()) {
-      const double missing = c.powder.area - placed_area;
-      throw input_error("powder.area",
-                        "the powder does not fit in the drum beside the balls: " + std::to_string(s.size()) +
-                            " placement slots hold " + cdbcm::detail::format_value(placed_area) +
-                            " m^2, short by " + cdbcm::detail::format_value(missing) + " m^2");
-    }
+    // Uniform by area fraction: number density ~ d^-2, sampled through its inverse CDF.
     const double size =
         1.0 / (1.0 / c.powder.d_min - g.uniform() * (1.0 / c.powder.d_min - 1.0 / c.powder.d_max));
-    plan.push_back({geometry::regular_polygon(5, size, g.uniform(0, 2 * std::numbers::pi), s[slot]), false});
-    placed_area += plan.back().shape.area();
-    ++slot;
+    plan.push_back({size, false});
+    placed_area += regular_polygon_area(5, size);
+  }
+  // A charge whose discs exceed what a random dense placement fills cannot be built; the
+  // message gives the areas (m^2) and the shortfall.
+  const double packable = max_placement_fraction * d.drum_area;
+  double ball_discs = 0, powder_discs = 0;
+  for (const auto& b : plan)
+    (b.ball ? ball_discs : powder_discs) += 0.25 * std::numbers::pi * b.diameter * b.diameter;
+  if (ball_discs > packable)
+    throw input_error("balls.count", std::to_string(d.balls) + " balls of " +
+                                         cdbcm::detail::format_value(c.balls.diameter) +
+                                         " m do not fit in the drum: their circumscribed discs cover " +
+                                         cdbcm::detail::format_value(ball_discs) + " m^2, more than the " +
+                                         cdbcm::detail::format_value(packable) + " m^2 (" +
+                                         cdbcm::detail::format_value(max_placement_fraction) +
+                                         " of the drum) a random placement fills, short by " +
+                                         cdbcm::detail::format_value(ball_discs - packable) + " m^2");
+  const std::size_t pentagons = plan.size() - static_cast<std::size_t>(d.balls);
+  if (ball_discs + powder_discs > packable)
+    throw input_error("powder.area",
+                      "the powder does not fit in the drum beside the balls: " + std::to_string(pentagons) +
+                          " pentagons (" + cdbcm::detail::format_value(placed_area) + " m^2) and " +
+                          std::to_string(d.balls) + " balls need circumscribed discs of " +
+                          cdbcm::detail::format_value(ball_discs + powder_discs) + " m^2, more than the " +
+                          cdbcm::detail::format_value(packable) + " m^2 (" +
+                          cdbcm::detail::format_value(max_placement_fraction) +
+                          " of the drum) a random placement fills, short by " +
+                          cdbcm::detail::format_value(ball_discs + powder_discs - packable) + " m^2");
+  std::vector<double> radii;
+  for (const auto& b : plan) radii.push_back(0.5 * b.diameter);
+  // Clearance 0.1 % of d_min (2 um): bodies start apart, well inside the alert distance.
+  const disc_packing packing = pack_discs(radii, radius, 1e-3 * c.powder.d_min, g);
+  if (!packing.placed)
+    throw input_error("powder.area",
+                      "the charge could not be placed in the drum: after " + std::to_string(packing.passes) +
+                          " relaxation passes at a disc fraction of " +
+                          cdbcm::detail::format_value(packing.fraction) + " the deepest overlap is still " +
+                          cdbcm::detail::format_value(packing.deepest_overlap) + " m");
+  std::vector<geometry::convex_polygon> shapes;
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    const double angle = g.uniform(0, 2 * std::numbers::pi);
+    shapes.push_back(geometry::regular_polygon(plan[k].ball ? c.balls.sides : 5, plan[k].diameter, angle,
+                                               packing.centres[k]));
   }
 
   // 2. Settling of rigid bodies, drum at rest.
@@ -188,9 +201,13 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
   settle_law.wall_mu = c.drum.wall_mu;
   simulation<default_config> settle(sp, settle_law);
   settle.add_drum(body::drum_wall{{0, 0}, radius, 0, 0});
-  for (const auto& b : plan) settle.add_body(b.shape, b.ball ? c.balls.density : c.powder.density);
+  for (std::size_t k = 0; k < plan.size(); ++k)
+    settle.add_body(shapes[k], plan[k].ball ? c.balls.density : c.powder.density);
   const double potential0 = settle.potential_energy();
   build_report rep;
+  rep.placement_fraction = packing.fraction;
+  rep.placement_lid = packing.lid;
+  rep.placement_passes = packing.passes;
   while (settle_first && settle.time() < c.output.settle_max_time) {
     settle.step();
     ++rep.settle_steps;
@@ -204,6 +221,21 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
     }
   }
   rep.settle_time = settle.time();
+  {
+    std::vector<geometry::convex_polygon> outlines;
+    for (body::body_index b = 0; b < settle.bodies().size(); ++b)
+      outlines.push_back(settle.bodies().world_polygon(b));
+    // Bins of two largest pentagons; the top layer left out is one largest body thick.
+    const double largest = d.balls > 0 ? std::max(c.balls.diameter, c.powder.d_max) : c.powder.d_max;
+    const bed_measures bed = measure_bed(outlines, radius, 2 * c.powder.d_max, largest);
+    rep.bed_surface = bed.surface;
+    rep.bed_level = bed.level;
+    rep.bed_packing_fraction = bed.packing_fraction;
+    rep.bed_filling_degree = bed.filling_degree;
+    const overlap_measures overlap = deepest_overlap(outlines, radius);
+    rep.max_overlap = overlap.between_bodies;
+    rep.max_wall_overlap = overlap.through_wall;
+  }
 
   // 3. Tessellate in place and start the drum.
   mill_sample<C> out{simulation<C>(run_parameters(c), law, restitution), {}, {}, {}};
