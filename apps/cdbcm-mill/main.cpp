@@ -158,6 +158,8 @@ nlohmann::json report_json(const mill::mill_derived& d, const mill::build_report
                                      : 0.0;
   j["max_overlap"] = r.max_overlap;
   j["max_wall_overlap"] = r.max_wall_overlap;
+  j["placement_seconds"] = r.placement_seconds;
+  j["settle_seconds"] = r.settle_seconds;
   return j;
 }
 

@@ -10,6 +10,7 @@
 // Settling is not part of the run: the returned simulation starts at t = 0.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -63,6 +64,9 @@ struct build_report {
   double bed_filling_degree = 0;    ///< drum segment below y_s over the drum area
   double max_overlap = 0;           ///< deepest penetration between two bodies (m)
   double max_wall_overlap = 0;      ///< deepest protrusion through the drum wall (m)
+  // Wall-clock times of the phases on the machine that built it (s; not part of the sample).
+  double placement_seconds = 0;  ///< sizes, growth placement and the polygons
+  double settle_seconds = 0;     ///< settling
 };
 
 /// Settling stops once E_kin is below this fraction of the potential energy released.
@@ -130,6 +134,11 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
   const mill_derived d = derive(c);
   const double radius = 0.5 * c.drum.diameter;
   rng g(derive_seed(c.seed, 1));
+  using wall_clock = std::chrono::steady_clock;
+  const auto seconds_since = [](wall_clock::time_point t0) {
+    return std::chrono::duration<double>(wall_clock::now() - t0).count();
+  };
+  const wall_clock::time_point placement_start = wall_clock::now();
 
   // 1. Dense placement (packing.hpp): the sizes first, then the discs that circumscribe the balls
   //    and pentagons grown to size at random in the lower part of the drum, balls and powder mixed.
@@ -208,6 +217,8 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
   rep.placement_fraction = packing.fraction;
   rep.placement_lid = packing.lid;
   rep.placement_passes = packing.passes;
+  rep.placement_seconds = seconds_since(placement_start);
+  const wall_clock::time_point settle_start = wall_clock::now();
   while (settle_first && settle.time() < c.output.settle_max_time) {
     settle.step();
     ++rep.settle_steps;
@@ -221,6 +232,7 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
     }
   }
   rep.settle_time = settle.time();
+  rep.settle_seconds = seconds_since(settle_start);
   {
     std::vector<geometry::convex_polygon> outlines;
     for (body::body_index b = 0; b < settle.bodies().size(); ++b)
