@@ -110,6 +110,14 @@ if(CDBCM_BUILD_APPS)
   add_test(NAME mill/build_only_report COMMAND cdbcm-mill --preset ball_number_25 --build-only)
   set_tests_properties(mill/build_only_report PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "\"table2_U\": 3\\.[01][0-9]*,")
+  # Every preset of docs/mill.md is placed and tessellated (issue #13: the dense charges used to
+  # fail placement): the report must show a placement without overlap.
+  foreach(preset IN ITEMS ball_size_5mm ball_size_10mm ball_size_15mm ball_size_20mm ball_size_25mm
+                          ball_number_10 ball_number_20 ball_number_25 ball_number_30 ball_number_50 demo)
+    add_test(NAME mill/build_only_${preset} COMMAND cdbcm-mill --preset ${preset} --build-only)
+    set_tests_properties(mill/build_only_${preset} PROPERTIES LABELS mill TIMEOUT 60
+                         PASS_REGULAR_EXPRESSION "\"max_overlap\": 0\.0,")
+  endforeach()
   add_test(NAME mill/unknown_key_rejected COMMAND cdbcm-mill --set drum.bogus=1 --build-only)
   set_tests_properties(mill/unknown_key_rejected PROPERTIES LABELS mill PASS_REGULAR_EXPRESSION "drum\\.bogus")
   add_test(NAME mill/out_of_range_rejected COMMAND cdbcm-mill --set material.alpha=1.5 --build-only)

@@ -5,6 +5,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <numbers>
+#include <string>
 
 #include "cdbcm/solver/sweep/alternating.hpp"
 #include "mill_support.hpp"
@@ -62,18 +64,76 @@ TEST_CASE("the same seed builds the same sample; another seed another") {
 }
 
 TEST_CASE("balls or powder that cannot fit are refused with the quantity and the shortfall") {
+  const auto refused = [](const mill::mill_config& c, const std::string& key) {
+    try {
+      (void)mill::build_sample(c, {}, false);
+      FAIL("expected an input_error");
+    } catch (const input_error& e) {
+      CHECK(std::string(e.what()).find(key) != std::string::npos);
+      CHECK(std::string(e.what()).find("short by") != std::string::npos);
+    }
+  };
+  // 21 square "balls" of 8 mm pass the filling check (0.74 of the 4 cm drum with the powder) but
+  // their circumscribed discs alone cover 0.84 of it, above max_placement_fraction.
   mill::mill_config c = small_mill();
-  c.balls.count = 12;  // 12 balls of 8 mm: too many for the placement lattice of a 4 cm drum
-  CHECK_THROWS_WITH_AS(mill::build_sample(c), doctest::Contains("balls"), input_error);
+  c.balls.count = 21;
+  c.balls.sides = 4;
+  refused(c, "balls.count");
+  // Powder at 0.6 of the drum passes the filling check (0.85) but its pentagons' discs with the
+  // balls' cover 0.87 of the drum.
   c = small_mill();
-  c.powder.area = 0.45 * std::numbers::pi * 0.02 * 0.02;  // passes the filling check, not the lattice
-  try {
-    (void)mill::build_sample(c);
-    FAIL("expected an input_error");
-  } catch (const input_error& e) {
-    CHECK(std::string(e.what()).find("powder.area") != std::string::npos);
-    CHECK(std::string(e.what()).find("short by") != std::string::npos);
-  }
+  c.powder.area = 0.6 * std::numbers::pi * 0.02 * 0.02;
+  refused(c, "powder.area");
+  // Just below the limit it is placed: the disc fraction 0.77 of the whole drum.
+  c.powder.area = 0.52 * std::numbers::pi * 0.02 * 0.02;
+  const auto s = mill::build_sample(c, {}, false);
+  CHECK(s.report.placement_fraction > 0.75);
+  CHECK(s.report.placement_fraction <= mill::max_placement_fraction);
+  CHECK(s.report.max_overlap == 0.0);
+}
+
+TEST_CASE("the placement mixes the balls through the charge and leaves no overlap") {
+  mill::mill_config c = mill::preset("ball_number_50");
+  // A quarter of the drum area (7.5 cm drum), the same solid fraction: 50 balls of 7.5 mm
+  // (D_drum / D_b = 10 as in the paper) and a quarter of the powder.
+  c.drum.diameter = 0.075;
+  c.balls.diameter = 0.0075;
+  c.powder.area *= 0.25;
+  const auto s = mill::build_sample(c, {}, false);
+  const auto& r = s.report;
+  CHECK(r.balls == 50);
+  CHECK(r.max_overlap == 0.0);
+  CHECK(r.max_wall_overlap <= 0.0);
+  // The charge needs 0.70 of the drum in discs: the whole drum is used.
+  CHECK(r.placement_fraction == doctest::Approx(0.70).epsilon(0.01));
+  // Balls in the upper and the lower half of the charge, not only at the bottom.
+  int upper = 0;
+  for (const auto b : s.balls) upper += s.sim.bodies().position(b).y() > 0 ? 1 : 0;
+  CHECK(upper > 10);
+  CHECK(upper < 40);
+}
+
+TEST_CASE("a dense charge (the 50-ball case at reduced size) settles without deep overlaps") {
+  mill::mill_config c = mill::preset("ball_number_50");
+  c.drum.diameter = 0.075;
+  c.balls.diameter = 0.0075;
+  c.powder.area *= 0.25;
+  c.output.settle_max_time = 1.0;
+  const auto s = mill::build_sample(c);
+  const auto& r = s.report;
+  MESSAGE("settled in ", r.settle_time, " s (", r.settle_steps, " steps), phi_bed ", r.bed_packing_fraction,
+          ", J_bed ", r.bed_filling_degree, ", deepest overlap ", r.max_overlap, " m, wall ", r.max_wall_overlap,
+          " m");
+  CHECK(r.settled);
+  // The settled bed is denser than the placement (solids 0.64 of the drum, about 0.55 of the
+  // region's discs) and looser than a crystal.
+  CHECK(r.bed_packing_fraction > 0.7);
+  CHECK(r.bed_packing_fraction < 0.9);
+  // Bound: 1 % of a cell (5 um). A deeper overlap between two parents would hide a part of a
+  // cell's boundary inside its neighbour at the start of the run: the solver holds a penetration
+  // (it does not push bodies apart at the velocity gap / h), so it would stay for the whole run.
+  CHECK(r.max_overlap < 0.01 * c.material.d_cell);
+  CHECK(r.max_wall_overlap < 0.01 * c.material.d_cell);
 }
 
 TEST_CASE("build_sample_with runs the mill with a law and restitution rule of the caller's choice") {
