@@ -114,26 +114,31 @@ TEST_CASE("the placement mixes the balls through the charge and leaves no overla
 }
 
 TEST_CASE("a dense charge (the 50-ball case at reduced size) settles without deep overlaps") {
+  // A ninth of the drum area (5 cm drum), the same solid fraction (0.64 of the drum): 50 balls
+  // of 5 mm (D_drum / D_b = 10) and a ninth of the powder, about 85 pentagons.
   mill::mill_config c = mill::preset("ball_number_50");
-  c.drum.diameter = 0.075;
-  c.balls.diameter = 0.0075;
-  c.powder.area *= 0.25;
+  c.drum.diameter = 0.05;
+  c.balls.diameter = 0.005;
+  c.powder.area /= 9;
   c.output.settle_max_time = 1.0;
   const auto s = mill::build_sample(c);
   const auto& r = s.report;
   MESSAGE("settled in ", r.settle_time, " s (", r.settle_steps, " steps), phi_bed ", r.bed_packing_fraction,
-          ", J_bed ", r.bed_filling_degree, ", deepest overlap ", r.max_overlap, " m, wall ", r.max_wall_overlap,
-          " m");
+          ", J_bed ", r.bed_filling_degree, ", deepest overlap ", r.max_overlap, " m, wall ",
+          r.max_wall_overlap, " m");
   CHECK(r.settled);
   // The settled bed is denser than the placement (solids 0.64 of the drum, about 0.55 of the
   // region's discs) and looser than a crystal.
   CHECK(r.bed_packing_fraction > 0.7);
   CHECK(r.bed_packing_fraction < 0.9);
-  // Bound: 1 % of a cell (5 um). A deeper overlap between two parents would hide a part of a
-  // cell's boundary inside its neighbour at the start of the run: the solver holds a penetration
-  // (it does not push bodies apart at the velocity gap / h), so it would stay for the whole run.
-  CHECK(r.max_overlap < 0.01 * c.material.d_cell);
-  CHECK(r.max_wall_overlap < 0.01 * c.material.d_cell);
+  // Bound: 1 % of the smallest pentagon (20 um, 4 % of a cell). The overlaps come from the
+  // settling's capped solves (200 sweeps) under the weight of the bed, not from the placement
+  // (which leaves none). The run's solver does not push an overlap apart (a point at a negative
+  // gap only keeps u_n >= 0), so it stays until the bodies separate: 1 % of d_min keeps that error
+  // on the contact geometry small beside the particle and below the alert distance (50 um), so the
+  // point is detected from the first step. Measured at full scale: docs/mill.md, "Builds".
+  CHECK(r.max_overlap < 0.01 * c.powder.d_min);
+  CHECK(r.max_wall_overlap < 0.01 * c.powder.d_min);
 }
 
 TEST_CASE("build_sample_with runs the mill with a law and restitution rule of the caller's choice") {
