@@ -12,6 +12,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -23,6 +24,7 @@
 #include <fstream>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -293,15 +295,27 @@ int main(int argc, char** argv) {
         stderr, "cdbcm-mill %s: preset %s, %d balls of %.0f mm, powder %.3g m^2, %.3g revolutions%s\n",
         std::string(version_string).c_str(), opt.preset.c_str(), derived.balls, 1e3 * config.balls.diameter,
         config.powder.area, config.drum.revolutions, opt.resume ? " (resuming)" : "");
-    io::progress_bar settle_bar;
+    // Two bars: the placement's (the radius scale squared, i.e. the disc area grown, then the
+    // deepest overlap left at full size), ended when settling starts, and the settling's.
+    io::progress_bar place_bar;
+    std::optional<io::progress_bar> settle_started;
+    const auto on_place = [&](double scale, double overlap) {
+      place_bar.update(scale * scale, "placing: scale " + number(scale) + ", deepest overlap " +
+                                          number(1e6 * std::max(overlap, 0.0)) + " um");
+    };
+    const auto on_settle = [&](double t, double ratio) {
+      if (!settle_started) {
+        place_bar.finish("placed");
+        settle_started.emplace();
+      }
+      settle_started->update(t / config.output.settle_max_time,
+                             "settling: t " + number(t) + " s, E_kin/E_released " + number(ratio));
+    };
     // On resume the sample is built without settling: the checkpoint replaces all its state
     // (bodies, bonds, particle set, balls).
     auto sample = opt.resume ? mill::build_sample(config, {}, false)
-                             : mill::build_sample(config, [&](double t, double ratio) {
-                                 settle_bar.update(
-                                     t / config.output.settle_max_time,
-                                     "settling: t " + number(t) + " s, E_kin/E_released " + number(ratio));
-                               });
+                             : mill::build_sample(config, on_settle, true, on_place);
+    io::progress_bar& settle_bar = settle_started ? *settle_started : place_bar;
     if (!opt.resume)
       settle_bar.finish("settled in " + number(sample.report.settle_time) + " s (" +
                         (sample.report.settled ? "at rest" : "time limit reached") + ")");

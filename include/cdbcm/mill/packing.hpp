@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <numbers>
 #include <span>
 #include <vector>
@@ -65,9 +66,11 @@ struct disc_packing {
 /// Places discs of the given radii in a drum of radius `drum_radius`: in the segment of the drum
 /// below a lid chosen so that the discs fill target_placement_fraction of it, or in the whole
 /// drum at a higher fraction when they need more. `clearance` (m) is the gap aimed at between
-/// neighbours and to the walls. Gives up after max_passes (placed = false).
+/// neighbours and to the walls. Gives up after max_passes (placed = false). `on_pass(scale,
+/// deepest_overlap)` is called every 100 passes (radius scale, 1 at full size; overlap in m).
 inline disc_packing pack_discs(std::span<const double> radii, double drum_radius, double clearance, rng& g,
-                               std::uint32_t max_passes = 20000) {
+                               std::uint32_t max_passes = 20000,
+                               const std::function<void(double, double)>& on_pass = {}) {
   disc_packing out;
   const std::size_t n = radii.size();
   out.centres.assign(n, geometry::vec2(0, 0));
@@ -159,6 +162,7 @@ inline disc_packing pack_discs(std::span<const double> radii, double drum_radius
 
   for (out.passes = 1; out.passes <= max_passes; ++out.passes) {
     out.deepest_overlap = relax_pass(true);
+    if (on_pass && out.passes % 100 == 0) on_pass(scale, out.deepest_overlap);
     if (out.deepest_overlap < grow_below && scale < 1) {
       scale = std::min(1.0, scale * 1.005);
     } else if (scale == 1 && out.deepest_overlap <= 0) {

@@ -107,11 +107,13 @@ inline laws::bonded_cell<> run_law(const mill_config& c) {
 
 /// Builds the sample. `on_settle(time, kinetic_ratio)` is called every 100 settling steps (for a
 /// progress display); `settle = false` skips step 2 (a build-only report: the counts are those
-/// of the placed, unsettled sample). Throws input_error, naming the quantity, if the config is
-/// invalid or the bodies do not fit in the drum.
+/// of the placed, unsettled sample); `on_place(scale, deepest_overlap)` every 100 placement passes
+/// (pack_discs). Throws input_error, naming the quantity, if the config is invalid or the bodies
+/// do not fit in the drum.
 template <SimulatorConfig C = mill_simulation_config>
 mill_sample<C> build_sample(const mill_config& c, const std::function<void(double, double)>& on_settle = {},
-                            bool settle_first = true);
+                            bool settle_first = true,
+                            const std::function<void(double, double)>& on_place = {});
 
 /// The restitution rule of the run from the config's e_n, e_t.
 inline restitution::weighted_mean run_restitution(const mill_config& c) {
@@ -127,7 +129,8 @@ inline restitution::weighted_mean run_restitution(const mill_config& c) {
 template <SimulatorConfig C>
 requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_with(
     const mill_config& c, const typename C::contact_law& law, const typename C::restitution& restitution,
-    const std::function<void(double, double)>& on_settle = {}, bool settle_first = true) {
+    const std::function<void(double, double)>& on_settle = {}, bool settle_first = true,
+    const std::function<void(double, double)>& on_place = {}) {
   c.validate();
   law.validate();
   restitution.validate();
@@ -185,7 +188,7 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
   std::vector<double> radii;
   for (const auto& b : plan) radii.push_back(0.5 * b.diameter);
   // Clearance 0.1 % of d_min (2 um): bodies start apart, well inside the alert distance.
-  const disc_packing packing = pack_discs(radii, radius, 1e-3 * c.powder.d_min, g);
+  const disc_packing packing = pack_discs(radii, radius, 1e-3 * c.powder.d_min, g, 20000, on_place);
   if (!packing.placed)
     throw input_error("powder.area",
                       "the charge could not be placed in the drum: after " + std::to_string(packing.passes) +
@@ -279,8 +282,8 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
 
 template <SimulatorConfig C>
 mill_sample<C> build_sample(const mill_config& c, const std::function<void(double, double)>& on_settle,
-                            bool settle_first) {
-  return build_sample_with<C>(c, run_law(c), run_restitution(c), on_settle, settle_first);
+                            bool settle_first, const std::function<void(double, double)>& on_place) {
+  return build_sample_with<C>(c, run_law(c), run_restitution(c), on_settle, settle_first, on_place);
 }
 
 }  // namespace cdbcm::mill
