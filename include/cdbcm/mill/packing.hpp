@@ -45,9 +45,11 @@ inline double disc_segment_height(double r, double area) {
   return 0.5 * (lo + hi);
 }
 
-/// Disc area fraction a random dense placement reaches at most: below the random close packing
-/// of polydisperse discs (about 0.84) so that the growth converges in a few thousand passes.
-inline constexpr double max_placement_fraction = 0.80;
+/// Disc area fraction a random dense placement is asked to reach at most, below the random close
+/// packing of polydisperse discs (about 0.84). Measured with the paper's powder: 58 balls of 15 mm
+/// (0.780 of the drum) placed in 15 343 passes, 59 (0.790) not within 20 000; the powder alone
+/// 0.793 in 4604 passes.
+inline constexpr double max_placement_fraction = 0.78;
 
 /// Disc area fraction of the placement region when the charge is small enough: a dense start
 /// (short fall, short settling) that the growth still reaches in a few hundred passes.

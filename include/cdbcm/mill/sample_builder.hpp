@@ -166,25 +166,23 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
   for (const auto& b : plan)
     (b.ball ? ball_discs : powder_discs) += 0.25 * std::numbers::pi * b.diameter * b.diameter;
   if (ball_discs > packable)
-    throw input_error("balls.count", std::to_string(d.balls) + " balls of " +
-                                         cdbcm::detail::format_value(c.balls.diameter) +
-                                         " m do not fit in the drum: their circumscribed discs cover " +
-                                         cdbcm::detail::format_value(ball_discs) + " m^2, more than the " +
-                                         cdbcm::detail::format_value(packable) + " m^2 (" +
-                                         cdbcm::detail::format_value(max_placement_fraction) +
-                                         " of the drum) a random placement fills, short by " +
-                                         cdbcm::detail::format_value(ball_discs - packable) + " m^2");
+    throw input_error("balls.count",
+                      std::to_string(d.balls) + " balls of " + detail::rounded(c.balls.diameter) +
+                          " m do not fit in the drum: their circumscribed discs cover " +
+                          detail::rounded(ball_discs) + " m^2, more than the " + detail::rounded(packable) +
+                          " m^2 (" + detail::rounded(max_placement_fraction) +
+                          " of the drum) a random placement fills, short by " +
+                          detail::rounded(ball_discs - packable) + " m^2");
   const std::size_t pentagons = plan.size() - static_cast<std::size_t>(d.balls);
   if (ball_discs + powder_discs > packable)
     throw input_error("powder.area",
                       "the powder does not fit in the drum beside the balls: " + std::to_string(pentagons) +
-                          " pentagons (" + cdbcm::detail::format_value(placed_area) + " m^2) and " +
+                          " pentagons (" + detail::rounded(placed_area) + " m^2) and " +
                           std::to_string(d.balls) + " balls need circumscribed discs of " +
-                          cdbcm::detail::format_value(ball_discs + powder_discs) + " m^2, more than the " +
-                          cdbcm::detail::format_value(packable) + " m^2 (" +
-                          cdbcm::detail::format_value(max_placement_fraction) +
+                          detail::rounded(ball_discs + powder_discs) + " m^2, more than the " +
+                          detail::rounded(packable) + " m^2 (" + detail::rounded(max_placement_fraction) +
                           " of the drum) a random placement fills, short by " +
-                          cdbcm::detail::format_value(ball_discs + powder_discs - packable) + " m^2");
+                          detail::rounded(ball_discs + powder_discs - packable) + " m^2");
   std::vector<double> radii;
   for (const auto& b : plan) radii.push_back(0.5 * b.diameter);
   // Clearance 0.1 % of d_min (2 um): bodies start apart, well inside the alert distance.
@@ -192,9 +190,8 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
   if (!packing.placed)
     throw input_error("powder.area",
                       "the charge could not be placed in the drum: after " + std::to_string(packing.passes) +
-                          " relaxation passes at a disc fraction of " +
-                          cdbcm::detail::format_value(packing.fraction) + " the deepest overlap is still " +
-                          cdbcm::detail::format_value(packing.deepest_overlap) + " m");
+                          " relaxation passes at a disc fraction of " + detail::rounded(packing.fraction) +
+                          " the deepest overlap is still " + detail::rounded(packing.deepest_overlap) + " m");
   std::vector<geometry::convex_polygon> shapes;
   for (std::size_t k = 0; k < plan.size(); ++k) {
     const double angle = g.uniform(0, 2 * std::numbers::pi);
