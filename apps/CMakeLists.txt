@@ -1,12 +1,16 @@
-# Command-line programs built on the library. Each is apps/<name>/main.cpp.
+# Command-line programs built on the library. Each is apps/<name>/main.cpp; apps/common/ holds
+# their shared command-line convention (cli.hpp, on CLI11).
 file(GLOB CDBCM_APP_DIRS LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(dir IN LISTS CDBCM_APP_DIRS)
   if(IS_DIRECTORY "${dir}" AND EXISTS "${dir}/main.cpp")
     get_filename_component(name "${dir}" NAME)
     add_executable(${name} "${dir}/main.cpp")
-    target_link_libraries(${name} PRIVATE cdbcm_dev)
+    target_link_libraries(${name} PRIVATE cdbcm_dev cdbcm_cli)
     if(CDBCM_INSTALL)
-      install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+      # OPTIONAL: `cmake --install` right after configuring installs the headers and the package
+      # files and skips the programs that were not built; COMPONENT programs installs them alone
+      # (`cmake --install build --component programs`).
+      install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT programs OPTIONAL)
     endif()
   endif()
 endforeach()

@@ -28,6 +28,7 @@ packages=(
   libeigen3-dev libboost-dev           # library dependencies
   doctest-dev libbenchmark-dev         # tests and benchmarks
   nlohmann-json3-dev                   # config and manifest files of the programs
+  libcli11-dev                         # command lines of the programs and examples (not the headers)
   python3 python3-numpy python3-scipy python3-matplotlib  # plots and independent checks
   doxygen libjs-mathjax                # API reference (docs/Doxyfile.in), checked by the tests
 )

@@ -61,7 +61,7 @@ if(CDBCM_BUILD_APPS)
            COMMAND cdbcm-fc2d "${PROJECT_SOURCE_DIR}/tests/fuzz/regressions/invalid_huge_nc.dat")
   set_tests_properties(fc2d/unreadable_file_fails PROPERTIES WILL_FAIL TRUE LABELS fc2d)
   add_test(NAME fc2d/help COMMAND cdbcm-fc2d --help)
-  set_tests_properties(fc2d/help PROPERTIES PASS_REGULAR_EXPRESSION "usage: cdbcm-fc2d" LABELS fc2d)
+  set_tests_properties(fc2d/help PROPERTIES PASS_REGULAR_EXPRESSION "Usage: cdbcm-fc2d" LABELS fc2d)
   # tools/compare_siconos.py (side by side with Siconos' NSGS, docs/performance.md) on a
   # 2x2-block file and a CSparse one (converted for Siconos), 1 repetition. Only where
   # /usr/bin/python3 imports siconos (Debian's python3-siconos: scripts/install-deps.sh
@@ -112,6 +112,10 @@ if(CDBCM_BUILD_APPS)
                        PASS_REGULAR_EXPRESSION "\"table2_U\": 3\\.[01][0-9]*,")
   add_test(NAME mill/unknown_key_rejected COMMAND cdbcm-mill --set drum.bogus=1 --build-only)
   set_tests_properties(mill/unknown_key_rejected PROPERTIES LABELS mill PASS_REGULAR_EXPRESSION "drum\\.bogus")
+  # A misspelt group lists the valid top-level keys (it said "valid keys of nosuch:" with none).
+  add_test(NAME mill/unknown_group_lists_top_level_keys COMMAND cdbcm-mill --set nosuch.key=1 --build-only)
+  set_tests_properties(mill/unknown_group_lists_top_level_keys PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "nosuch\\.key: .*valid top-level keys: drum, powder, material")
   add_test(NAME mill/out_of_range_rejected COMMAND cdbcm-mill --set material.alpha=1.5 --build-only)
   set_tests_properties(mill/out_of_range_rejected PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "material\\.alpha.*1\\.5")

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #ifdef __GLIBC__
@@ -25,32 +25,9 @@
 #include "cdbcm/solver/sweep/alternating.hpp"
 #include "cdbcm/solver/sweep/forward.hpp"
 #include "cdbcm/solver/sweep/shuffled.hpp"
+#include "common/cli.hpp"
 
 namespace {
-
-constexpr std::string_view usage =
-    "usage: cdbcm-fc2d [--tolerance TOL] [--max-iterations N] [--check-every K] [--refresh-every M]\n"
-    "                  [--relaxation OMEGA] [--sweep shuffled|forward|alternating]\n"
-    "                  [--update rows|incremental] [--solution-out DIR] FILE...\n"
-    "\n"
-    "Solves each FC2D problem (u = W r + q with Signorini + Coulomb per contact) by nonlinear\n"
-    "Gauss-Seidel and prints one row per file: name, contacts, iterations (sweeps), natural-map\n"
-    "error and seconds spent in the solver alone (building the solver for the problem read, its\n"
-    "sweeps and error checks; reading the file and starting the process are not counted).\n"
-    "\n"
-    "  --tolerance TOL       natural-map error to reach, relative to |q| (default 1e-5)\n"
-    "  --max-iterations N    sweep cap (default 10000)\n"
-    "  --check-every K       sweeps between two error evaluations (default 1)\n"
-    "  --refresh-every M     incremental update: most sweeps between two recomputations of\n"
-    "                        u = W r + q (default 50)\n"
-    "  --relaxation OMEGA    over/under-relaxation in (0, 2) (default 1)\n"
-    "  --sweep ORDER         contact order in each sweep (default shuffled, fixed seed)\n"
-    "  --update MODE         rows: b_c from block row c; incremental: keep u = W r + q (default "
-    "incremental)\n"
-    "  --solution-out DIR    write DIR/<name>.r.txt: 2 nc impulses, normal then tangent per contact\n"
-    "  --help                print this text\n"
-    "\n"
-    "Exit status: 0 if every file was read and solved to the tolerance, 1 otherwise, 2 on bad usage.\n";
 
 struct arguments {
   cdbcm::solver::delassus_nlgs_options options;
@@ -59,73 +36,55 @@ struct arguments {
   std::vector<std::filesystem::path> files;
 };
 
-[[noreturn]] void bad_usage(const std::string& message) {
-  std::cerr << "cdbcm-fc2d: " << message << "\n\n" << usage;
-  std::exit(2);
-}
-
-double parse_double(std::string_view flag, const std::string& text) {
-  double v = 0;
-  if (!cdbcm::io::detail::fc2d_tokens::parse_number(text, v))
-    bad_usage(std::string(flag) + " expects a number, got '" + text + "'");
-  return v;
-}
-
-int parse_int(std::string_view flag, const std::string& text) {
-  long long v = 0;
-  if (!cdbcm::io::detail::fc2d_tokens::parse_integer(text, {}, v) || v < 0 || v > 1'000'000'000)
-    bad_usage(std::string(flag) + " expects a non-negative integer, got '" + text + "'");
-  return static_cast<int>(v);
-}
-
-arguments parse_arguments(int argc, char** argv) {
-  arguments a;
-  for (int k = 1; k < argc; ++k) {
-    const std::string arg = argv[k];
-    const auto value = [&]() -> std::string {
-      if (k + 1 >= argc) bad_usage(arg + " needs a value");
-      return argv[++k];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::cout << usage;
-      std::exit(0);
-    } else if (arg == "--tolerance") {
-      a.options.tolerance = parse_double(arg, value());
-    } else if (arg == "--max-iterations") {
-      a.options.max_iterations = parse_int(arg, value());
-    } else if (arg == "--check-every") {
-      a.options.check_every = parse_int(arg, value());
-    } else if (arg == "--refresh-every") {
-      a.options.refresh_every = parse_int(arg, value());
-    } else if (arg == "--relaxation") {
-      a.options.relaxation = parse_double(arg, value());
-    } else if (arg == "--sweep") {
-      a.sweep = value();
-      if (a.sweep != "shuffled" && a.sweep != "forward" && a.sweep != "alternating")
-        bad_usage("--sweep expects shuffled, forward or alternating, got '" + a.sweep + "'");
-    } else if (arg == "--update") {
-      const std::string mode = value();
-      if (mode == "rows")
-        a.options.update = cdbcm::solver::velocity_update::row_recompute;
-      else if (mode == "incremental")
-        a.options.update = cdbcm::solver::velocity_update::incremental;
-      else
-        bad_usage("--update expects rows or incremental, got '" + mode + "'");
-    } else if (arg == "--solution-out") {
-      a.solution_out = value();
-    } else if (arg.size() > 1 && arg[0] == '-') {
-      bad_usage("unknown option '" + arg + "'");
-    } else {
-      a.files.emplace_back(arg);
-    }
-  }
-  if (a.files.empty()) bad_usage("no input file");
+// Fills `a` from the command line; returns the exit status when the program must stop (--help,
+// --version, a mistake: status 2).
+std::optional<int> parse_arguments(int argc, char** argv, arguments& a) {
+  namespace cli = cdbcm::cli;
+  CLI::App app{
+      "Solves each FC2D problem (u = W r + q with Signorini + Coulomb per contact) by nonlinear\n"
+      "Gauss-Seidel and prints one row per file: name, contacts, iterations (sweeps), natural-map\n"
+      "error and seconds spent in the solver alone (building the solver for the problem read, its\n"
+      "sweeps and error checks; reading the file and starting the process are not counted).",
+      "cdbcm-fc2d"};
+  cli::setup(app);
+  app.footer(
+      "Exit status: 0 if every file was read and solved to the tolerance, 1 otherwise, 2 on bad usage.\n");
+  app.add_option("--tolerance", a.options.tolerance, "natural-map error to reach, relative to |q|")
+      ->check(cli::non_negative);
+  app.add_option("--max-iterations", a.options.max_iterations, "sweep cap (sweeps)")
+      ->check(CLI::Range(0, 1'000'000'000));
+  app.add_option("--check-every", a.options.check_every, "sweeps between two error evaluations")
+      ->check(CLI::Range(1, 1'000'000'000));
+  app.add_option("--refresh-every", a.options.refresh_every,
+                 "incremental update: most sweeps between two recomputations of u = W r + q")
+      ->check(CLI::Range(1, 1'000'000'000));
+  app.add_option("--relaxation", a.options.relaxation, "over/under-relaxation omega, in (0, 2)")
+      ->check(cli::open_interval(0, 2));
+  app.add_option("--sweep", a.sweep, "contact order in each sweep (shuffled: fixed seed)")
+      ->type_name("shuffled|forward|alternating")
+      ->check(CLI::IsMember({"shuffled", "forward", "alternating"}));
+  std::string update =
+      a.options.update == cdbcm::solver::velocity_update::row_recompute ? "rows" : "incremental";
+  app.add_option("--update", update, "rows: b_c from block row c; incremental: keep u = W r + q up to date")
+      ->type_name("rows|incremental")
+      ->check(CLI::IsMember({"rows", "incremental"}));
+  app.add_option("--solution-out", a.solution_out,
+                 "write DIR/<name>.r.txt: 2 nc impulses, normal then tangent per contact")
+      ->type_name("DIR");
+  app.add_option("FILE", a.files, "FC2D problem files (Siconos' test-suite format)")
+      ->required()
+      ->default_str("")
+      ->type_name("");
+  if (const auto status = cli::parse(app, argc, argv)) return status;
+  a.options.update = update == "rows" ? cdbcm::solver::velocity_update::row_recompute
+                                      : cdbcm::solver::velocity_update::incremental;
   try {
     a.options.validate();
   } catch (const cdbcm::input_error& e) {
-    bad_usage(e.what());
+    std::cerr << "cdbcm-fc2d: " << e.what() << "\nRun with --help for more information.\n";
+    return cli::exit_bad_input;
   }
-  return a;
+  return std::nullopt;
 }
 
 cdbcm::solver::delassus_nlgs_result solve(const cdbcm::solver::delassus_problem& p, const arguments& a) {
@@ -156,7 +115,8 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
 #endif
-  const arguments a = parse_arguments(argc, argv);
+  arguments a;
+  if (const auto status = parse_arguments(argc, argv, a)) return *status;
   if (!a.solution_out.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(a.solution_out, ec);

@@ -109,6 +109,12 @@ inline void assign(const std::string& key, std::uint64_t& member, const nlohmann
   member = v.get<std::uint64_t>();
 }
 
+/// A string key takes a JSON string only, so that a number given by mistake is reported.
+inline void assign(const std::string& key, std::string& member, const nlohmann::json& v) {
+  if (!v.is_string()) wrong_type(key, "a string", v);
+  member = v.get<std::string>();
+}
+
 /// Sets group.key from v; throws naming the key if it does not exist or v has the wrong type.
 inline void set_field(mill_config& c, std::string_view group, std::string_view key, const nlohmann::json& v) {
   bool found = false;
@@ -120,6 +126,10 @@ inline void set_field(mill_config& c, std::string_view group, std::string_view k
   if (found) return;
   if (group.empty() && is_group(key))
     throw input_error(std::string(key), "is a group, not a value; its keys: " + valid_keys(key));
+  // A misspelt group has no keys to list: the top-level names are the useful hint.
+  if (!group.empty() && !is_group(group))
+    throw input_error(dotted(group, key), "unknown key: there is no group '" + std::string(group) +
+                                              "'; valid top-level keys: " + valid_keys(""));
   throw input_error(dotted(group, key),
                     group.empty()
                         ? "unknown key; valid top-level keys: " + valid_keys(group)
@@ -161,10 +171,23 @@ inline mill_config load_config(const std::filesystem::path& path, const mill_con
   return c;
 }
 
-/// Applies one `group.key=value` (or `seed=value`); the value is a JSON scalar, so numbers are
-/// written as in the file (`drum.rpm=40`, `material.alpha=0.3`, `seed=7`). Does not validate:
-/// several overrides may only make sense together (d_min and d_max), so the caller validates
-/// after the last one.
+/// The value of one --set: a JSON scalar (`40`, `0.3`, `true`, `"rigid"`), or else the text
+/// itself as a string, so that a string key takes a bare word (`--set group.key=rigid`) without
+/// the shell-quoted JSON quotes a user would have to type otherwise. A number key given a word
+/// then fails in set_field with "expected a number, got a string (\"fast\")".
+inline nlohmann::json override_value(std::string_view key, std::string_view text) {
+  if (text.empty()) throw input_error(std::string(key), "--set needs a value after '='");
+  const nlohmann::json value = nlohmann::json::parse(text, nullptr, false);
+  if (value.is_discarded()) return std::string(text);
+  if (value.is_structured())
+    throw input_error(std::string(key), "value of --set must be a scalar, got " + detail::describe(value));
+  return value;
+}
+
+/// Applies one `group.key=value` (or `seed=value`); the value is read by override_value, so
+/// numbers are written as in the file (`drum.rpm=40`, `material.alpha=0.3`, `seed=7`). Does not
+/// validate: several overrides may only make sense together (d_min and d_max), so the caller
+/// validates after the last one.
 inline void apply_override(mill_config& c, std::string_view key_equals_value) {
   const auto eq = key_equals_value.find('=');
   if (eq == std::string_view::npos)
@@ -172,14 +195,7 @@ inline void apply_override(mill_config& c, std::string_view key_equals_value) {
   const std::string_view key = key_equals_value.substr(0, eq);
   const std::string_view text = key_equals_value.substr(eq + 1);
   if (key.empty()) throw input_error("--set", "no key before '=' in '" + std::string(key_equals_value) + "'");
-  nlohmann::json value;
-  try {
-    value = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    throw input_error(std::string(key), "value '" + std::string(text) + "' of --set is not a JSON number");
-  }
-  if (value.is_structured())
-    throw input_error(std::string(key), "value of --set must be a scalar, got " + detail::describe(value));
+  const nlohmann::json value = override_value(key, text);
   const auto dot = key.find('.');
   if (dot == std::string_view::npos)
     detail::set_field(c, "", key, value);

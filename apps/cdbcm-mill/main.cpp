@@ -7,8 +7,7 @@
 //   frames/*.vtp, run.pvd   ParaView snapshots (cells with damage and fragment ids, contacts)
 //   summary.json         the end state and the wall time
 //   checkpoint.bin       restart state every output.checkpoint_interval and on Ctrl-C (--resume)
-// Usage: cdbcm-mill [--preset NAME] [--config FILE] [--set key=value]... [--output-dir DIR]
-//                   [--resume] [--build-only] [--list-presets] [--help]
+// Usage: cdbcm-mill --help (docs/mill.md, "Running").
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -22,7 +21,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -35,6 +36,7 @@
 #include "cdbcm/mill/mill_config.hpp"
 #include "cdbcm/mill/sample_builder.hpp"
 #include "cdbcm/version.hpp"
+#include "common/cli.hpp"
 #include "config_file.hpp"
 
 namespace {
@@ -45,19 +47,6 @@ std::atomic<bool> interrupted{false};
 extern "C" void on_interrupt(int) {
   interrupted = true;
 }
-
-constexpr const char* usage =
-    "usage: cdbcm-mill [--preset NAME] [--config FILE] [--set key=value]... [--output-dir DIR]\n"
-    "                  [--resume] [--build-only] [--list-presets] [--help]\n"
-    "  --preset NAME   start from a preset (default: demo); see --list-presets\n"
-    "  --config FILE   JSON config read on top of the preset (docs/mill.md)\n"
-    "  --set k=v       override one key, e.g. --set drum.revolutions=1 --set seed=7\n"
-    "  --output-dir D  run folder (default: mill_runs/<preset>)\n"
-    "  --resume        continue the run in --output-dir from its checkpoint.bin (same options)\n"
-    "  --build-only    build the sample without settling, print the builder report as JSON, exit\n"
-    "  --stop-after-steps N        stop as Ctrl-C does after step N (checkpoint, exit 130)\n"
-    "  --crash-after-steps N       test aid: die (exit 137) after step N without writing anything\n"
-    "  --crash-during-checkpoint K test aid: die (exit 137) half-way through checkpoint K (1-based)\n";
 
 // Contact classes of the energy budget.
 enum contact_class { ball_ball, ball_powder, powder_powder, wall_ball, wall_powder, bond, class_count };
@@ -73,57 +62,63 @@ struct options {
   std::uint64_t stop_after_steps = 0, crash_after_steps = 0, crash_during_checkpoint = 0;
 };
 
-std::uint64_t count_value(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  unsigned long long v = 0;
-  try {
-    v = std::stoull(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty() || text[0] == '-' || v == 0)
-    throw input_error(option, "needs a positive whole number, got '" + text + "'");
-  return v;
-}
-
-options parse(int argc, char** argv) {
-  options o;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    const auto value = [&]() -> std::string {
-      if (k + 1 >= argc) throw input_error(a, "needs a value");
-      return argv[++k];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(usage, stdout);
-      std::exit(0);
-    } else if (a == "--list-presets") {
-      for (const auto name : mill::preset_names()) std::printf("%.*s\n", int(name.size()), name.data());
-      std::exit(0);
-    } else if (a == "--preset") {
-      o.preset = value();
-    } else if (a == "--config") {
-      o.configs.push_back(value());
-    } else if (a == "--set") {
-      o.overrides.push_back(value());
-    } else if (a == "--output-dir") {
-      o.output_dir = value();
-    } else if (a == "--build-only") {
-      o.build_only = true;
-    } else if (a == "--resume") {
-      o.resume = true;
-    } else if (a == "--stop-after-steps") {
-      o.stop_after_steps = count_value(a, value());
-    } else if (a == "--crash-after-steps") {
-      o.crash_after_steps = count_value(a, value());
-    } else if (a == "--crash-during-checkpoint") {
-      o.crash_during_checkpoint = count_value(a, value());
-    } else {
-      throw input_error(a, "unknown option (see --help)");
-    }
+// Fills `o` from the command line; returns the exit status when the program must stop (--help,
+// --version, --list-presets: 0; a mistake: 2).
+std::optional<int> parse(int argc, char** argv, options& o) {
+  CLI::App app{
+      "Grinds breakable pentagons with unbreakable balls in a rotating drum (docs/mill.md). The\n"
+      "config is the preset, then each --config file, then each --set, validated before any work.",
+      "cdbcm-mill"};
+  cli::setup(app);
+  app.footer(
+      "Exit status: 0 when the run is done, 130 when interrupted (Ctrl-C, SIGTERM, --stop-after-steps;\n"
+      "a checkpoint is written, --resume continues), 2 on a bad option, key or value.\n");
+  bool list_presets = false;
+  app.add_option("--preset", o.preset, "start from a preset (see --list-presets)")->type_name("NAME");
+  app.add_option("--config", o.configs,
+                 "JSON config read on top of the preset (docs/mill.md); may be repeated")
+      ->type_name("FILE")
+      ->allow_extra_args(false)
+      ->default_str("");
+  app.add_option(
+         "--set", o.overrides,
+         "override one key after the files, e.g. --set drum.revolutions=1 --set seed=7; may be repeated")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false)
+      ->default_str("");
+  cli::add_output_dir(app, o.output_dir)->default_str("mill_runs/<preset>");
+  app.add_flag("--resume", o.resume,
+               "continue the run in --output-dir from its checkpoint.bin (same options)");
+  app.add_flag("--build-only", o.build_only,
+               "build the sample without settling, print the builder report as JSON, exit");
+  app.add_flag("--list-presets", list_presets, "print the names of the presets and exit");
+  const std::string aids = "Test aids";
+  const auto steps = CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max());
+  app.add_option("--stop-after-steps", o.stop_after_steps,
+                 "stop as Ctrl-C does after step N (checkpoint, exit 130)")
+      ->type_name("N")
+      ->check(cli::no_minus_sign & steps)
+      ->default_str("")
+      ->group(aids);
+  app.add_option("--crash-after-steps", o.crash_after_steps,
+                 "die (exit 137) after step N without writing anything")
+      ->type_name("N")
+      ->check(cli::no_minus_sign & steps)
+      ->default_str("")
+      ->group(aids);
+  app.add_option("--crash-during-checkpoint", o.crash_during_checkpoint,
+                 "die (exit 137) half-way through checkpoint K (1-based)")
+      ->type_name("K")
+      ->check(cli::no_minus_sign & steps)
+      ->default_str("")
+      ->group(aids);
+  if (const auto status = cli::parse(app, argc, argv)) return status;
+  if (list_presets) {
+    for (const auto name : mill::preset_names()) std::printf("%.*s\n", int(name.size()), name.data());
+    return 0;
   }
   if (o.output_dir.empty()) o.output_dir = fs::path("mill_runs") / o.preset;
-  return o;
+  return std::nullopt;
 }
 
 nlohmann::json report_json(const mill::mill_derived& d, const mill::build_report& r) {
@@ -236,8 +231,9 @@ void truncate_to(const fs::path& file, std::uint64_t size) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  options opt;
+  if (const auto status = parse(argc, argv, opt)) return *status;
   try {
-    const options opt = parse(argc, argv);
     mill::mill_config config = mill::preset(opt.preset);
     for (const auto& file : opt.configs) config = mill_app::load_config(file, config);
     for (const auto& o : opt.overrides) mill_app::apply_override(config, o);
@@ -588,6 +584,6 @@ int main(int argc, char** argv) {
     return interrupted ? 130 : 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cdbcm-mill: %s\n", e.what());
-    return 2;
+    return cli::exit_bad_input;
   }
 }

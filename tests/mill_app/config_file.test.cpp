@@ -187,9 +187,11 @@ TEST_CASE("bad --set syntax, unknown keys and wrong types") {
   CHECK(e.field == "--set");
   e = override_error("drum.rpm=");
   CHECK(e.field == "drum.rpm");
-  CHECK(contains(e.what, "not a JSON number"));
+  CHECK(contains(e.what, "needs a value"));
+  // A bare word is read as a string, which a number key rejects naming both.
   e = override_error("drum.rpm=fast");
   CHECK(e.field == "drum.rpm");
+  CHECK(contains(e.what, "expected a number, got a string (\"fast\")"));
   e = override_error("drum.rpm=\"fast\"");
   CHECK(e.field == "drum.rpm");
   CHECK(contains(e.what, "expected a number, got a string"));
@@ -210,6 +212,42 @@ TEST_CASE("bad --set syntax, unknown keys and wrong types") {
   CHECK(contains(e.what, "expected an integer"));
   e = override_error("seed=1.5");
   CHECK(e.field == "seed");
+}
+
+TEST_CASE("an unknown group lists the top-level keys, not the empty keys of the group") {
+  // issue 17: `--set nosuch.key=1` said "valid keys of nosuch:" and nothing after it.
+  const auto e = override_error("nosuch.key=1");
+  CHECK(e.field == "nosuch.key");
+  CHECK(contains(e.what, "no group 'nosuch'"));
+  CHECK(contains(e.what, "valid top-level keys: drum, powder, material, balls, numerics, output, seed"));
+  CHECK(!contains(e.what, "valid keys of nosuch"));
+  // A file with the misspelt group as an object says the same.
+  const auto f = load_error(R"({"nosuch": {"key": 1}})");
+  CHECK(f.field == "nosuch");
+  CHECK(contains(f.what, "valid top-level keys"));
+}
+
+TEST_CASE("--set values: JSON scalars, and a bare word as a string") {
+  using cdbcm::mill_app::override_value;
+  CHECK(override_value("k", "40") == nlohmann::json(40));
+  CHECK(override_value("k", "0.3") == nlohmann::json(0.3));
+  CHECK(override_value("k", "true") == nlohmann::json(true));
+  CHECK(override_value("k", "rigid") == nlohmann::json("rigid"));      // unquoted string
+  CHECK(override_value("k", "\"rigid\"") == nlohmann::json("rigid"));  // JSON-quoted string
+  CHECK(override_value("k", "\"40\"") == nlohmann::json("40"));        // a quoted number stays text
+  CHECK(override_value("k", "a b=c") == nlohmann::json("a b=c"));
+  // A string key takes a string and names the key when given another type.
+  std::string member;
+  cdbcm::mill_app::detail::assign("numerics.fragments", member,
+                                  override_value("numerics.fragments", "rigid"));
+  CHECK(member == "rigid");
+  try {
+    cdbcm::mill_app::detail::assign("numerics.fragments", member, override_value("numerics.fragments", "3"));
+    FAIL("a number was taken by a string key");
+  } catch (const cdbcm::input_error& err) {
+    CHECK(contains(err.what(), "numerics.fragments"));
+    CHECK(contains(err.what(), "expected a string, got an integer (3)"));
+  }
 }
 
 TEST_CASE("to_json has every key, and a written config reads back equal") {
