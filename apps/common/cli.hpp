@@ -11,6 +11,7 @@
 // so a user of the headers does not need CLI11.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -18,7 +19,9 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <utility>
 
 #include "cdbcm/version.hpp"
 
@@ -79,42 +82,51 @@ inline std::optional<int> parse(CLI::App& app, int argc, char** argv) {
   }
 }
 
+namespace detail {
+
+/// A validator of a finite number for which `ok(v)` holds, else "<option>: <why>, got <text>".
+template <class Ok>
+CLI::Validator number_check(std::string name, std::string why, Ok ok) {
+  return CLI::Validator(
+             [why, ok](std::string& text) -> std::string {
+               double v = 0;
+               if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v))
+                 return "expected a finite number, got '" + text + "'";
+               if (!ok(v)) return why + ", got " + text;
+               return {};
+             },
+             "")
+      .name(std::move(name));
+}
+
+inline std::string shortest(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+}  // namespace detail
+
 /// A value that must be > 0 (a count, a duration, a size).
-inline const CLI::Validator positive = CLI::Validator(
-                                           [](std::string& text) -> std::string {
-                                             double v = 0;
-                                             if (!CLI::detail::lexical_cast(text, v))
-                                               return "expects a number, got '" + text + "'";
-                                             if (!(v > 0)) return "must be > 0, got " + text;
-                                             return {};
-                                           },
-                                           "> 0")
-                                           .name("positive");
+inline const CLI::Validator positive =
+    detail::number_check("positive", "must be > 0", [](double v) { return v > 0; });
 
 /// A value that must be >= 0.
-inline const CLI::Validator non_negative = CLI::Validator(
-                                               [](std::string& text) -> std::string {
-                                                 double v = 0;
-                                                 if (!CLI::detail::lexical_cast(text, v))
-                                                   return "expects a number, got '" + text + "'";
-                                                 if (!(v >= 0)) return "must be >= 0, got " + text;
-                                                 return {};
-                                               },
-                                               ">= 0")
-                                               .name("non_negative");
+inline const CLI::Validator non_negative =
+    detail::number_check("non_negative", "must be >= 0", [](double v) { return v >= 0; });
+
+/// A value in the closed interval [lo, hi].
+inline CLI::Validator interval(double lo, double hi) {
+  return detail::number_check("interval",
+                              "must lie in [" + detail::shortest(lo) + ", " + detail::shortest(hi) + "]",
+                              [lo, hi](double v) { return v >= lo && v <= hi; });
+}
 
 /// A value in the open interval (lo, hi).
 inline CLI::Validator open_interval(double lo, double hi) {
-  const std::string range = "(" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + ")";
-  return CLI::Validator(
-             [lo, hi, range](std::string& text) -> std::string {
-               double v = 0;
-               if (!CLI::detail::lexical_cast(text, v)) return "expects a number, got '" + text + "'";
-               if (!(v > lo && v < hi)) return "must lie in " + range + ", got " + text;
-               return {};
-             },
-             "in " + range)
-      .name("open_interval");
+  return detail::number_check("open_interval",
+                              "must lie in (" + detail::shortest(lo) + ", " + detail::shortest(hi) + ")",
+                              [lo, hi](double v) { return v > lo && v < hi; });
 }
 
 /// Rejects a leading minus sign: CLI11 2.1 reads "-1" into an unsigned integer as its

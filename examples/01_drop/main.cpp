@@ -6,9 +6,17 @@
 #include <vector>
 
 #include "cdbcm/simulation.hpp"
+#include "common/cli.hpp"
 
 int main(int argc, char** argv) {
-  const std::filesystem::path out = argc > 1 ? argv[1] : "out/01_drop";
+  std::filesystem::path out = "out/01_drop";
+  CLI::App app{
+      "A square dropped flat onto the floor bounces with restitution e_n = 0.5; successive apex\nheights "
+      "fall by e_n^2. Writes trajectory.csv (time, x, y, angle, vx, vy, omega) in the output folder.",
+      "01_drop"};
+  cdbcm::cli::setup(app);
+  cdbcm::cli::add_output_dir(app, out);
+  if (const auto status = cdbcm::cli::parse(app, argc, argv)) return *status;
   std::filesystem::create_directories(out);
   const double e_n = 0.5, side = 0.01, drop_height = 0.05;
 

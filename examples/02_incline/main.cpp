@@ -7,9 +7,17 @@
 #include <numbers>
 
 #include "cdbcm/simulation.hpp"
+#include "common/cli.hpp"
 
 int main(int argc, char** argv) {
-  const std::filesystem::path out = argc > 1 ? argv[1] : "out/02_incline";
+  std::filesystem::path out = "out/02_incline";
+  CLI::App app{
+      "A flat block on planes of increasing slope, mu = 0.4: below tan(theta) = mu it sticks, above "
+      "it\nslides with a = g (sin theta - mu cos theta). Writes incline.csv in the output folder.",
+      "02_incline"};
+  cdbcm::cli::setup(app);
+  cdbcm::cli::add_output_dir(app, out);
+  if (const auto status = cdbcm::cli::parse(app, argc, argv)) return *status;
   std::filesystem::create_directories(out);
   const double mu = 0.4, g = 9.81;
   std::ofstream csv(out / "incline.csv");

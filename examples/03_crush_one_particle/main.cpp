@@ -2,7 +2,7 @@
 // 32-gon standing for a disk) between two flat platens closing at a constant speed
 // (scenarios/cdbcm_scenarios/crushing.hpp; physics.md validation case 14). The strength is the
 // largest platen force before the particle first splits in two or more fragments. Outputs in
-// OUTPUT_DIR (see README.md for the columns):
+// --output-dir (see README.md for the columns):
 //   force_curve.csv  platen forces against time and approach, broken bonded points
 //   fragments.csv    the fragments at the end
 //   cells.csv        the final cell polygons, one row per vertex, with their fragment
@@ -10,7 +10,6 @@
 //   strengths.csv    with --seeds N: one row per seed, and summary.json gets the statistics
 // With --seeds N the detailed files are those of the first seed (--seed).
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +17,7 @@
 #include <exception>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -26,60 +26,14 @@
 #include "cdbcm/io/atomic_file.hpp"
 #include "cdbcm/io/progress_bar.hpp"
 #include "cdbcm_scenarios/crushing.hpp"
+#include "common/cli.hpp"
 
 namespace {
 
-constexpr const char* usage_text =
-    "usage: 03_crush_one_particle [options]\n"
-    "  --sides N          sides of the particle: 5 (pentagon, default) or 32 (a disk); any N >= 3\n"
-    "  --diameter D       circumscribed diameter (m), default 2.5e-3\n"
-    "  --d-cell L         mean cell size (m), default 5e-4\n"
-    "  --alpha A          cell-shape parameter in [0, 1], default 0.5\n"
-    "  --c-n C            tensile threshold between cells (Pa), default 1e6\n"
-    "  --mu MU            friction between cells, default 0.4\n"
-    "  --platen-mu MU     friction of the platens, default 0 (frictionless; see docs/validation.md)\n"
-    "  --envelope E       shear envelope of bonded points: mohr_coulomb (default, C_t l + mu P),\n"
-    "                     shifted_cone (beta (P + C_n l)) or box (C_t l)\n"
-    "  --speed V          approach speed of the platens together (m/s), default 0.01\n"
-    "  --time-step H      time step (s), default 1e-6\n"
-    "  --seed S           tessellation seed (first seed with --seeds), default 1\n"
-    "  --seeds N          run seeds S .. S+N-1 and write strengths.csv, default 1\n"
-    "  --output-dir DIR   output directory, default crush_out\n"
-    "  --quiet            no progress bar\n"
-    "  --help             this text\n";
-
 [[noreturn]] void bad_option(const std::string& option, const std::string& why) {
-  std::fprintf(stderr, "03_crush_one_particle: %s: %s\n(run with --help for the options)\n", option.c_str(),
-               why.c_str());
-  std::exit(2);
-}
-
-double parse_double(const std::string& option, const std::string& text) {
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v))
-    bad_option(option, "expected a finite number, got '" + text + "'");
-  return v;
-}
-
-long long parse_integer(const std::string& option, const std::string& text) {
-  errno = 0;
-  char* end = nullptr;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
-    bad_option(option, "expected an integer, got '" + text + "'");
-  return v;
-}
-
-double positive(const std::string& option, double v) {
-  if (!(v > 0)) bad_option(option, "must be > 0, got " + cdbcm::detail::format_value(v));
-  return v;
-}
-
-double non_negative(const std::string& option, double v) {
-  if (!(v >= 0)) bad_option(option, "must be >= 0, got " + cdbcm::detail::format_value(v));
-  return v;
+  std::fprintf(stderr, "03_crush_one_particle: %s: %s\nRun with --help for more information.\n",
+               option.c_str(), why.c_str());
+  std::exit(cdbcm::cli::exit_bad_input);
 }
 
 struct options {
@@ -89,71 +43,59 @@ struct options {
   bool quiet = false;
 };
 
-options parse(int argc, char** argv) {
-  options o;
+// Fills `o` from the command line; returns the exit status when the program must stop (--help,
+// --version: 0; a mistake: 2).
+std::optional<int> parse(int argc, char** argv, options& o) {
+  namespace cli = cdbcm::cli;
   auto& s = o.spec;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    if (a == "--help" || a == "-h") {
-      std::fputs(usage_text, stdout);
-      std::exit(0);
-    }
-    if (a == "--quiet") {
-      o.quiet = true;
-      continue;
-    }
-    if (a.rfind("--", 0) != 0) bad_option(a, "not an option (options start with --)");
-    if (k + 1 >= argc) bad_option(a, "needs a value");
-    const std::string value = argv[++k];
-    if (a == "--sides") {
-      const long long n = parse_integer(a, value);
-      if (n < 3 || n > 1000)
-        bad_option(a, "must be an integer in [3, 1000] (5: pentagon, 32: disk), got " + value);
-      s.sides = static_cast<int>(n);
-    } else if (a == "--diameter") {
-      s.diameter = positive(a, parse_double(a, value));
-    } else if (a == "--d-cell") {
-      s.d_cell = positive(a, parse_double(a, value));
-    } else if (a == "--alpha") {
-      s.alpha = parse_double(a, value);
-      if (!(s.alpha >= 0 && s.alpha <= 1)) bad_option(a, "must lie in [0, 1], got " + value);
-    } else if (a == "--c-n") {
-      s.c_n = positive(a, parse_double(a, value));
-    } else if (a == "--mu") {
-      s.mu = non_negative(a, parse_double(a, value));
-    } else if (a == "--platen-mu") {
-      s.platen_mu = non_negative(a, parse_double(a, value));
-    } else if (a == "--envelope") {
-      if (value == "mohr_coulomb")
-        s.envelope = cdbcm::laws::cohesive_envelope::mohr_coulomb;
-      else if (value == "shifted_cone")
-        s.envelope = cdbcm::laws::cohesive_envelope::shifted_cone;
-      else if (value == "box")
-        s.envelope = cdbcm::laws::cohesive_envelope::box;
-      else
-        bad_option(a, "must be mohr_coulomb, shifted_cone or box, got '" + value + "'");
-    } else if (a == "--speed") {
-      s.platen_speed = positive(a, parse_double(a, value));
-    } else if (a == "--time-step") {
-      s.time_step = positive(a, parse_double(a, value));
-    } else if (a == "--seed") {
-      const long long seed = parse_integer(a, value);
-      if (seed < 0) bad_option(a, "must be >= 0, got " + value);
-      s.seed = static_cast<std::uint64_t>(seed);
-    } else if (a == "--seeds") {
-      o.seeds = parse_integer(a, value);
-      if (o.seeds < 1 || o.seeds > 100000) bad_option(a, "must be an integer in [1, 100000], got " + value);
-    } else if (a == "--output-dir") {
-      if (value.empty()) bad_option(a, "must not be empty");
-      o.output_dir = value;
-    } else {
-      bad_option(a, "unknown option");
-    }
-  }
+  CLI::App app{
+      "Diametral compression of one Bonded Cell Method particle between two flat platens closing at a\n"
+      "constant speed; the strength is the largest platen force before it first splits (README.md).",
+      "03_crush_one_particle"};
+  cli::setup(app);
+  app.add_option("--sides", s.sides, "sides of the particle: 5 (pentagon) or 32 (a disk); any N in [3, 1000]")
+      ->type_name("N")
+      ->check(CLI::Range(3, 1000));
+  app.add_option("--diameter", s.diameter, "circumscribed diameter (m)")
+      ->type_name("D")
+      ->check(cli::positive);
+  app.add_option("--d-cell", s.d_cell, "mean cell size (m)")->type_name("L")->check(cli::positive);
+  app.add_option("--alpha", s.alpha, "cell-shape parameter, in [0, 1]")
+      ->type_name("A")
+      ->check(cli::interval(0, 1));
+  app.add_option("--c-n", s.c_n, "tensile threshold between cells (Pa)")
+      ->type_name("C")
+      ->check(cli::positive);
+  app.add_option("--mu", s.mu, "friction between cells")->type_name("MU")->check(cli::non_negative);
+  app.add_option("--platen-mu", s.platen_mu, "friction of the platens (0: frictionless; docs/validation.md)")
+      ->type_name("MU")
+      ->check(cli::non_negative);
+  std::string envelope = "mohr_coulomb";
+  app.add_option(
+         "--envelope", envelope,
+         "shear envelope of bonded points: mohr_coulomb (C_t l + mu P), shifted_cone (beta (P + C_n l)) "
+         "or box (C_t l)")
+      ->type_name("NAME")
+      ->check(CLI::IsMember({"mohr_coulomb", "shifted_cone", "box"}));
+  app.add_option("--speed", s.platen_speed, "approach speed of the platens together (m/s)")
+      ->type_name("V")
+      ->check(cli::positive);
+  app.add_option("--time-step", s.time_step, "time step (s)")->type_name("H")->check(cli::positive);
+  cli::add_seed(app, s.seed)->description("tessellation seed (the first one with --seeds)");
+  app.add_option("--seeds", o.seeds, "run seeds S .. S+N-1 and write strengths.csv")
+      ->type_name("N")
+      ->check(CLI::Range(1, 100000));
+  cli::add_output_dir(app, o.output_dir);
+  app.add_flag("--quiet", o.quiet, "no progress bar");
+  if (const auto status = cli::parse(app, argc, argv)) return status;
+  s.envelope = envelope == "shifted_cone" ? cdbcm::laws::cohesive_envelope::shifted_cone
+               : envelope == "box"        ? cdbcm::laws::cohesive_envelope::box
+                                          : cdbcm::laws::cohesive_envelope::mohr_coulomb;
+  if (o.output_dir.empty()) bad_option("--output-dir", "must not be empty");
   if (s.d_cell >= s.diameter)
     bad_option("--d-cell", "must be smaller than --diameter (" + cdbcm::detail::format_value(s.diameter) +
                                "), got " + cdbcm::detail::format_value(s.d_cell));
-  return o;
+  return std::nullopt;
 }
 
 struct strength_row {
@@ -298,7 +240,8 @@ std::string run_json(const cdbcm::scenarios::crushing_spec& s, const cdbcm::scen
 }  // namespace
 
 int main(int argc, char** argv) {
-  const options o = parse(argc, argv);
+  options o;
+  if (const auto status = parse(argc, argv, o)) return *status;
   try {
     std::filesystem::create_directories(o.output_dir);
   } catch (const std::exception& e) {
@@ -420,7 +363,7 @@ int main(int argc, char** argv) {
                 o.output_dir.c_str());
   } catch (const cdbcm::input_error& e) {
     std::fprintf(stderr, "03_crush_one_particle: invalid input: %s\n", e.what());
-    return 2;
+    return cdbcm::cli::exit_bad_input;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "03_crush_one_particle: %s\n", e.what());
     return 1;

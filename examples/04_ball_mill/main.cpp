@@ -6,11 +6,11 @@
 //      cells (a bcm::particle_set keeps track of parents, fragments and damage);
 //   3. step the simulation, call particle_set::update after steps that broke bonds, and measure
 //      the sample (specific surface S, mean fragment size <d>) against its initial state.
-// Outputs in OUT_DIR (default out/04_ball_mill):
+// Outputs in --output-dir (default out/04_ball_mill):
 //   timeseries.csv  time, revolutions, S/S0, <d>/<d0> (number and area-weighted), fragments,
 //                   broken points, mean damage, kinetic energy: 100 rows over the run
 //   cells.csv       the final bodies, one row per polygon vertex, with the parent's damage
-// Usage: 04_ball_mill [--revolutions R] [--seed S] [--output-dir DIR]
+// Usage: 04_ball_mill --help
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -24,6 +24,7 @@
 #include "cdbcm/error.hpp"
 #include "cdbcm/mill/mill_config.hpp"
 #include "cdbcm/mill/sample_builder.hpp"
+#include "common/cli.hpp"
 
 namespace {
 
@@ -55,19 +56,6 @@ void write_cells(const fs::path& file, const mill::mill_config& config, const mi
   }
 }
 
-// The value of a command-line option, or an input_error naming the option.
-double number(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) throw input_error(option, "needs a number, got '" + text + "'");
-  return v;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -84,25 +72,15 @@ int main(int argc, char** argv) {
     config.material.c_n = 1e6;      // Pa, tensile strength of the cell interfaces
     config.material.d_cell = 5e-4;  // m, mean cell size (cells per pentagon ~ area / d_cell^2)
     fs::path output_dir = "out/04_ball_mill";
-    for (int k = 1; k < argc; ++k) {
-      const std::string a = argv[k];
-      if (a == "--help" || a == "-h") {
-        std::puts("usage: 04_ball_mill [--revolutions R] [--seed S] [--output-dir DIR]");
-        return 0;
-      }
-      if (k + 1 >= argc) throw input_error(a, "needs a value (see --help)");
-      const std::string value = argv[++k];
-      if (a == "--revolutions")
-        config.drum.revolutions = number(a, value);
-      else if (a == "--seed") {
-        const double seed = number(a, value);
-        if (seed < 0 || seed != std::floor(seed)) throw input_error(a, "needs a whole number >= 0");
-        config.seed = static_cast<std::uint64_t>(seed);  // seeds every random draw of the build
-      } else if (a == "--output-dir")
-        output_dir = value;
-      else
-        throw input_error(a, "unknown option (see --help)");
-    }
+    CLI::App app{
+        "Breakable pentagons ground by unbreakable balls in a rotating drum (the demo mill), written with\n"
+        "the library directly. Writes timeseries.csv and cells.csv in the output folder.",
+        "04_ball_mill"};
+    cli::setup(app);
+    app.add_option("--revolutions", config.drum.revolutions, "run length (drum revolutions)")->type_name("R");
+    cli::add_seed(app, config.seed);  // seeds every random draw of the build
+    cli::add_output_dir(app, output_dir);
+    if (const auto status = cli::parse(app, argc, argv)) return *status;
     config.validate();  // throws input_error naming the key, e.g. "drum.revolutions"
     const mill::mill_derived derived = mill::derive(config);
     const double rev_per_second = config.drum.rpm / 60;
@@ -176,6 +154,6 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "04_ball_mill: %s\n", e.what());
-    return 2;
+    return cli::exit_bad_input;
   }
 }

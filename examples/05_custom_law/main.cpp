@@ -6,17 +6,17 @@
 // softening_bond is bonded_cell with linear softening: an intact point is rigid until its
 // thresholds are reached, then flows plastically while its strength falls linearly with the
 // plastic displacement |Delta| from C_n l_a (|Delta| = 0) to 0 at |Delta| = epsilon_soft, where it
-// breaks and becomes a Signorini-Coulomb point. Outputs in OUTPUT_DIR:
+// breaks and becomes a Signorini-Coulomb point. Outputs in --output-dir:
 //   force_curve_default.csv, force_curve_softening.csv  platen force against approach (first seed)
 //   strengths.csv  one row per seed: strength F/(C_n D), approach at split and work to split per law
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -28,6 +28,7 @@
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/laws/signorini_coulomb.hpp"
 #include "cdbcm_scenarios/crushing.hpp"
+#include "common/cli.hpp"
 
 // tutorial: law-begin
 /// Bonded Cell Method law with linear softening. Per point, with l_a = l / 2 its share of the
@@ -176,54 +177,33 @@ softening_bond softening_law(const cdbcm::scenarios::crushing_spec& spec, double
 }
 // tutorial: make-law-end
 
-constexpr const char* usage_text =
-    "usage: 05_custom_law [options]\n"
-    "  --seeds N          seeds 1 .. N, default 10\n"
-    "  --soft-factor K    epsilon_soft = K epsilon (epsilon = 1e-6 m), default 5\n"
-    "  --output-dir DIR   output directory, default out/05_custom_law\n"
-    "  --help             this text\n";
-
-[[noreturn]] void bad_option(const std::string& option, const std::string& why) {
-  std::fprintf(stderr, "05_custom_law: %s: %s\n(run with --help for the options)\n", option.c_str(),
-               why.c_str());
-  std::exit(2);
-}
-
 struct options {
   long long seeds = 10;
   double soft_factor = 5;
   std::filesystem::path output_dir = "out/05_custom_law";
 };
 
-options parse(int argc, char** argv) {
-  options o;
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    if (a == "--help" || a == "-h") {
-      std::fputs(usage_text, stdout);
-      std::exit(0);
-    }
-    if (k + 1 >= argc) bad_option(a, a.rfind("--", 0) == 0 ? "needs a value" : "not an option");
-    const std::string value = argv[++k];
-    char* end = nullptr;
-    errno = 0;
-    if (a == "--seeds") {
-      o.seeds = std::strtoll(value.c_str(), &end, 10);
-      if (value.empty() || *end != '\0' || errno == ERANGE || o.seeds < 1 || o.seeds > 10000)
-        bad_option(a, "must be an integer in [1, 10000], got '" + value + "'");
-    } else if (a == "--soft-factor") {
-      o.soft_factor = std::strtod(value.c_str(), &end);
-      if (value.empty() || *end != '\0' || errno == ERANGE || !(o.soft_factor > 0) ||
-          !std::isfinite(o.soft_factor))
-        bad_option(a, "must be a number > 0, got '" + value + "'");
-    } else if (a == "--output-dir") {
-      if (value.empty()) bad_option(a, "must not be empty");
-      o.output_dir = value;
-    } else {
-      bad_option(a, "unknown option");
-    }
+// Fills `o` from the command line; returns the exit status when the program must stop (--help,
+// --version: 0; a mistake: 2).
+std::optional<int> parse(int argc, char** argv, options& o) {
+  namespace cli = cdbcm::cli;
+  CLI::App app{
+      "A contact law written outside the library (softening_bond) against bonded_cell on the crushing\n"
+      "test of one pentagon, seed by seed. Writes the force curves and strengths in the output folder.",
+      "05_custom_law"};
+  cli::setup(app);
+  app.add_option("--seeds", o.seeds, "seeds 1 .. N")->type_name("N")->check(CLI::Range(1, 10000));
+  app.add_option("--soft-factor", o.soft_factor, "epsilon_soft = K epsilon (epsilon = 1e-6 m)")
+      ->type_name("K")
+      ->check(cli::positive);
+  cli::add_output_dir(app, o.output_dir);
+  if (const auto status = cli::parse(app, argc, argv)) return status;
+  if (o.output_dir.empty()) {
+    std::fprintf(stderr,
+                 "05_custom_law: --output-dir: must not be empty\nRun with --help for more information.\n");
+    return cli::exit_bad_input;
   }
-  return o;
+  return std::nullopt;
 }
 
 /// What the comparison keeps of one run.
@@ -261,7 +241,8 @@ void write_curve(const std::filesystem::path& path, const cdbcm::scenarios::crus
 }  // namespace
 
 int main(int argc, char** argv) {
-  const options o = parse(argc, argv);
+  options o;
+  if (const auto status = parse(argc, argv, o)) return *status;
   try {
     std::filesystem::create_directories(o.output_dir);
     cdbcm::scenarios::crushing_spec spec;  // pentagon, D = 2.5 mm, d_cell = 0.5 mm, the defaults
@@ -315,7 +296,7 @@ int main(int argc, char** argv) {
         rows.size(), sum_d / n, sum_s / n, work_d / n, work_s / n, work_s / work_d, o.output_dir.c_str());
   } catch (const cdbcm::input_error& e) {
     std::fprintf(stderr, "05_custom_law: invalid input: %s\n", e.what());
-    return 2;
+    return cdbcm::cli::exit_bad_input;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "05_custom_law: %s\n", e.what());
     return 1;

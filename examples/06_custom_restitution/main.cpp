@@ -4,10 +4,10 @@
 // successive bounces fall by e_n^2, so the measured coefficient of bounce k is
 // sqrt(apex_k / apex_(k-1)). docs/howto/write-a-restitution-rule.md quotes the code between the
 // "tutorial:" markers.
-// Outputs in OUT_DIR (default out/06_custom_restitution):
+// Outputs in --output-dir (default out/06_custom_restitution):
 //   bounces.csv  rule, e_n, bounce, apex height, measured e of the single square
 //   column.csv   rule, e_n, time, energy over the initial energy of the column of squares
-// Usage: 06_custom_restitution [OUT_DIR]
+// Usage: 06_custom_restitution [--output-dir DIR] (--help)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +21,7 @@
 #include "cdbcm/laws/local_problem.hpp"
 #include "cdbcm/restitution/concepts.hpp"
 #include "cdbcm/simulation.hpp"
+#include "common/cli.hpp"
 
 // tutorial: rule-begin
 /// Newton's impact law on impact only: w = u+ + E u- with E = diag(e_t, e_n) for a point that
@@ -137,7 +138,14 @@ void print_row(const char* rule, double e_n, const std::vector<double>& h, std::
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::filesystem::path out = argc > 1 ? argv[1] : "out/06_custom_restitution";
+  std::filesystem::path out = "out/06_custom_restitution";
+  CLI::App app{
+      "A restitution rule written outside the library against the weighted-mean rule: a dropped square\nand "
+      "a column of squares. Writes bounces.csv and column.csv in the output folder.",
+      "06_custom_restitution"};
+  cdbcm::cli::setup(app);
+  cdbcm::cli::add_output_dir(app, out);
+  if (const auto status = cdbcm::cli::parse(app, argc, argv)) return *status;
   std::filesystem::create_directories(out);
   std::ofstream bounces(out / "bounces.csv"), column(out / "column.csv");
   bounces.precision(9);

@@ -5,9 +5,9 @@
 // drum at 50 rpm for 0.5 s. The table gives the nonlinear Gauss-Seidel sweeps per step and the
 // steps that hit the cap. docs/howto/write-a-sweep-order.md quotes the code between the
 // "tutorial:" markers.
-// Output in OUT_DIR (default out/07_custom_sweep): sweeps.csv, one row per order and step:
+// Output in --output-dir (default out/07_custom_sweep): sweeps.csv, one row per order and step:
 // order, step, time, sweeps (NLGS iterations of the step), converged (0 when it hit the cap).
-// Usage: 07_custom_sweep [OUT_DIR]
+// Usage: 07_custom_sweep [--output-dir DIR] (--help)
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -25,6 +25,7 @@
 #include "cdbcm/solver/sweep/concepts.hpp"
 #include "cdbcm/solver/sweep/forward.hpp"
 #include "cdbcm_scenarios/drum_fill.hpp"
+#include "common/cli.hpp"
 
 // tutorial: reverse-begin
 /// The points in decreasing storage order in every sweep.
@@ -96,7 +97,14 @@ void run(double duration, std::ofstream& csv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::filesystem::path out = argc > 1 ? argv[1] : "out/07_custom_sweep";
+  std::filesystem::path out = "out/07_custom_sweep";
+  CLI::App app{
+      "Sweep orders written outside the library against the library's on 150 pentagons in the 0.15 m\ndrum "
+      "at 50 rpm. Writes sweeps.csv (order, step, time, sweeps, converged) in the output folder.",
+      "07_custom_sweep"};
+  cdbcm::cli::setup(app);
+  cdbcm::cli::add_output_dir(app, out);
+  if (const auto status = cdbcm::cli::parse(app, argc, argv)) return *status;
   std::filesystem::create_directories(out);
   std::ofstream csv(out / "sweeps.csv");
   csv << "order,step,time,sweeps,converged\n";

@@ -1,11 +1,10 @@
 // 08_drum_flow: unbreakable pentagons (2-3 mm) in the paper's drum (15 cm, 50 rpm, mu = 0.4).
 // The charge is lifted by wall friction and settles into a cascading flow; the dynamic angle of
-// its free surface is measured from the major axis of the bed. Outputs in OUT_DIR:
+// its free surface is measured from the major axis of the bed. Outputs in --output-dir:
 //   timeseries.csv  time, revolutions, dynamic angle, kinetic energy, contacts, solver iterations
 //   shapes.csv      body, vertex, local x, local y (body frame)
 //   bodies_NNN.csv  body, x, y, angle, vx, vy, omega at each snapshot
-// Usage: 08_drum_flow [--particles N] [--revolutions R] [--balls N] [--time-step H] [--wall-mu MU]
-// [--output-dir DIR]
+// Usage: 08_drum_flow --help
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +16,7 @@
 #include "cdbcm/io/progress_bar.hpp"
 #include "cdbcm/simulation.hpp"
 #include "cdbcm_scenarios/drum_fill.hpp"
+#include "common/cli.hpp"
 
 namespace {
 void write_bodies(const std::filesystem::path& file, const cdbcm::body::body_store& b) {
@@ -37,34 +37,26 @@ int main(int argc, char** argv) {
   int particles = 300, balls = 0;
   double revolutions = 2, time_step = 5e-4, wall_mu = -1;
   std::filesystem::path out = "out/08_drum_flow";
-  for (int k = 1; k < argc; ++k) {
-    const std::string a = argv[k];
-    auto next = [&]() -> std::string {
-      if (k + 1 >= argc) {
-        std::fprintf(stderr, "08_drum_flow: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++k];
-    };
-    if (a == "--particles")
-      particles = std::stoi(next());
-    else if (a == "--balls")
-      balls = std::stoi(next());
-    else if (a == "--revolutions")
-      revolutions = std::stod(next());
-    else if (a == "--output-dir")
-      out = next();
-    else if (a == "--time-step")
-      time_step = std::stod(next());
-    else if (a == "--wall-mu")
-      wall_mu = std::stod(next());
-    else {
-      std::fprintf(stderr,
-                   "usage: 08_drum_flow [--particles N] [--balls N] [--revolutions R] [--time-step H] "
-                   "[--wall-mu MU] [--output-dir DIR]\n");
-      return a == "--help" ? 0 : 2;
-    }
-  }
+  namespace cli = cdbcm::cli;
+  CLI::App app{
+      "Unbreakable pentagons (2-3 mm) in the paper's drum (15 cm, 50 rpm, mu = 0.4): the charge is\n"
+      "lifted by wall friction into a cascading flow whose dynamic angle is measured (README.md).",
+      "08_drum_flow"};
+  cli::setup(app);
+  app.add_option("--particles", particles, "number of pentagons")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--balls", balls, "number of balls")->type_name("N")->check(CLI::Range(0, 1000000));
+  app.add_option("--revolutions", revolutions, "run length (drum revolutions)")
+      ->type_name("R")
+      ->check(cli::positive);
+  app.add_option("--time-step", time_step, "time step (s)")->type_name("H")->check(cli::positive);
+  app.add_option("--wall-mu", wall_mu, "friction against the drum wall (default: the particles' mu, 0.4)")
+      ->type_name("MU")
+      ->check(cli::non_negative)
+      ->default_str("");
+  cli::add_output_dir(app, out);
+  if (const auto status = cli::parse(app, argc, argv)) return *status;
   std::filesystem::create_directories(out);
 
   cdbcm::simulation_parameters params = cdbcm::scenarios::drum_flow_parameters();
