@@ -125,6 +125,64 @@ if(CDBCM_BUILD_APPS)
   set_tests_properties(mill/unknown_option_rejected PROPERTIES LABELS mill PASS_REGULAR_EXPRESSION "--frobnicate")
 endif()
 
+# One command-line convention (apps/common/cli.hpp): every program and example answers --help
+# (status 0, usage with the defaults), an unknown option and a bad value (status 2, a message
+# naming the option and the value). Each entry: target | a bad value | the regex its message must
+# match (@@ separates arguments).
+set(cdbcm_cli_programs "")
+if(CDBCM_BUILD_APPS)
+  list(APPEND cdbcm_cli_programs
+    "cdbcm-mill|--stop-after-steps@@zero|--stop-after-steps: .*zero"
+    "cdbcm-fc2d|--relaxation=2.5@@x.dat|--relaxation: must lie in \\(0, 2\\), got 2.5")
+endif()
+if(CDBCM_BUILD_EXAMPLES)
+  list(APPEND cdbcm_cli_programs
+    "example_01_drop|--output-dir|--output-dir: 1 required DIR missing"
+    "example_02_incline|--output-dir|--output-dir: 1 required DIR missing"
+    "example_03_crush_one_particle|--alpha@@2|--alpha: must lie in \\[0, 1\\], got 2"
+    "example_04_ball_mill|--seed=-4|--seed: must not be negative, got -4"
+    "example_05_custom_law|--soft-factor@@abc|--soft-factor: expected a finite number, got 'abc'"
+    "example_06_custom_restitution|--output-dir|--output-dir: 1 required DIR missing"
+    "example_07_custom_sweep|--output-dir|--output-dir: 1 required DIR missing"
+    "example_08_drum_flow|--time-step@@-1e-4|--time-step: must be > 0, got -1e-4")
+endif()
+foreach(entry IN LISTS cdbcm_cli_programs)
+  string(REPLACE "|" ";" fields "${entry}")
+  list(GET fields 0 target)
+  list(GET fields 1 bad_value)
+  list(GET fields 2 bad_value_regex)
+  # The name the program calls itself: an example's target is example_<folder>, its file <folder>.
+  string(REGEX REPLACE "^example_" "" shown "${target}")
+  set(check -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_cli.cmake")
+  add_test(NAME cli/${shown}/help
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${target}> -DARGS=--help -DSTATUS=0
+                   "-DREGEX=Usage: ${shown} \\[OPTIONS\\].*--output-dir|Usage: ${shown} \\[OPTIONS\\].*default: " ${check})
+  add_test(NAME cli/${shown}/version
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${target}> -DARGS=--version -DSTATUS=0
+                   "-DREGEX=^${shown} \\(cdbcm ${PROJECT_VERSION}\\)" ${check})
+  add_test(NAME cli/${shown}/unknown_option
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${target}> -DARGS=--no-such-option -DSTATUS=2
+                   "-DREGEX=^${shown}: .*--no-such-option" ${check})
+  add_test(NAME cli/${shown}/bad_value
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${target}> "-DARGS=${bad_value}" -DSTATUS=2
+                   "-DREGEX=^${shown}: ${bad_value_regex}" ${check})
+  set_tests_properties(cli/${shown}/help cli/${shown}/version cli/${shown}/unknown_option cli/${shown}/bad_value
+                       PROPERTIES LABELS cli)
+endforeach()
+if(CDBCM_BUILD_APPS)
+  # --opt=value and --opt value are the same; --set takes a bare word as a string (a number key
+  # then says it wanted a number, naming the key and the word).
+  add_test(NAME cli/cdbcm-mill/equals_form
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:cdbcm-mill>
+                   "-DARGS=--preset=ball_number_25@@--set=drum.rpm=40@@--build-only" -DSTATUS=0
+                   "-DREGEX=\"table2_U\": 3\\.[01]" ${check})
+  add_test(NAME cli/cdbcm-mill/set_bare_word
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:cdbcm-mill>
+                   "-DARGS=--set@@drum.rpm=fast@@--build-only" -DSTATUS=2
+                   "-DREGEX=^cdbcm-mill: drum\\.rpm: expected a number, got a string \\(\"fast\"\\)" ${check})
+  set_tests_properties(cli/cdbcm-mill/equals_form cli/cdbcm-mill/set_bare_word PROPERTIES LABELS cli)
+endif()
+
 # libFuzzer harness of the FC2D reader: built only by clang; the CTest case replays the
 # regression inputs and the data files once (scripts/fuzz-fc2d.sh runs the real campaign).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -72,10 +72,15 @@ std::optional<int> parse_arguments(int argc, char** argv, arguments& a) {
                  "write DIR/<name>.r.txt: 2 nc impulses, normal then tangent per contact")
       ->type_name("DIR");
   app.add_option("FILE", a.files, "FC2D problem files (Siconos' test-suite format)")
-      ->required()
       ->default_str("")
       ->type_name("");
   if (const auto status = cli::parse(app, argc, argv)) return status;
+  // Checked here, not by CLI11's required(): CLI11 reports a missing positional before an unknown
+  // option, so `cdbcm-fc2d --tolerence 1e-6` would say "FILE is required", not name the typo.
+  if (a.files.empty()) {
+    std::cerr << "cdbcm-fc2d: FILE: no input file\nRun with --help for more information.\n";
+    return cli::exit_bad_input;
+  }
   a.options.update = update == "rows" ? cdbcm::solver::velocity_update::row_recompute
                                       : cdbcm::solver::velocity_update::incremental;
   try {
