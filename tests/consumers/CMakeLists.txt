@@ -1,6 +1,7 @@
-# Configure, build and run a tiny consumer project against cdbcm in the two ways a
-# user consumes it: find_package() from an installed prefix and add_subdirectory().
-foreach(mode IN ITEMS installed subdirectory)
+# Configure, build and run a tiny consumer project against cdbcm in the ways a user consumes
+# it: find_package() from an installed prefix, add_subdirectory(), and the README's sequence
+# (configure, install with nothing built, find_package, the README's snippet built and run).
+foreach(mode IN ITEMS installed subdirectory install_without_build)
   add_test(NAME consumers/${mode}
     COMMAND ${CMAKE_COMMAND}
       -DMODE=${mode}
