@@ -1,8 +1,6 @@
 #!/usr/bin/python3
 """Smoke test of tools/compare_siconos.py (a CTest test where siconos imports).
 
-    check_compare_siconos.py CDBCM_FC2D OUT_DIR FILE.dat...
-
 Runs compare_siconos.py once (1 repetition) on the files with the given cdbcm-fc2d binary and
 checks that it exits 0, prints one table row per file with both iteration counts and a
 ratio, and writes a JSON whose every file has, for both solvers, a finite independent error,
@@ -17,12 +15,16 @@ import re
 import subprocess
 import sys
 
+import cli_common  # tools/cli_common.py, beside this script
+
 
 def main():
-    if len(sys.argv) < 4 or sys.argv[1] in ("-h", "--help"):
-        print(__doc__)
-        sys.exit(0 if len(sys.argv) > 1 and sys.argv[1] in ("-h", "--help") else 2)
-    program, out_dir, files = sys.argv[1], sys.argv[2], sys.argv[3:]
+    parser = cli_common.parser(__doc__, prog="check_compare_siconos.py")
+    cli_common.add_program(parser, "the cdbcm-fc2d binary")
+    parser.add_argument("out_dir", metavar="OUT_DIR", help="folder of compare_siconos.json")
+    parser.add_argument("files", metavar="FILE.dat", nargs="+", help="FC2D problem files")
+    args = parser.parse_args()
+    program, out_dir, files = args.program, args.out_dir, args.files
     os.makedirs(out_dir, exist_ok=True)
     out_json = os.path.join(out_dir, "compare_siconos.json")
     if os.path.exists(out_json):

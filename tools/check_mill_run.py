@@ -1,7 +1,6 @@
 #!/usr/bin/env python3
 """Checks a cdbcm-mill run folder against docs/mill.md (used by the test suite).
 
-Usage: check_mill_run.py RUN_DIR REVOLUTIONS SAMPLES
 Exits non-zero with a message naming the first problem found.
 """
 import csv
@@ -9,6 +8,8 @@ import json
 import math
 import os
 import sys
+
+import cli_common  # tools/cli_common.py, beside this script
 
 COLUMNS = ["time", "revolutions", "mean_size_ratio", "mean_size_ratio_area_weighted", "specific_surface_ratio",
            "fragments", "broken_bonds", "broken_points", "mean_damage", "kinetic_energy",
@@ -75,6 +76,9 @@ def main(run, revolutions, samples):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 4:
-        fail("usage: check_mill_run.py RUN_DIR REVOLUTIONS SAMPLES")
-    main(sys.argv[1], float(sys.argv[2]), int(sys.argv[3]))
+    parser = cli_common.parser(__doc__, prog="check_mill_run.py")
+    parser.add_argument("run", metavar="RUN_DIR", help="the folder cdbcm-mill wrote")
+    parser.add_argument("revolutions", metavar="REVOLUTIONS", type=float, help="drum.revolutions of the run")
+    parser.add_argument("samples", metavar="SAMPLES", type=cli_common.positive_int, help="output.samples of the run")
+    args = parser.parse_args()
+    main(args.run, args.revolutions, args.samples)

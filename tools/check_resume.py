@@ -1,8 +1,6 @@
 #!/usr/bin/python3
 """Checks cdbcm-mill's checkpoints and --resume end to end (docs/mill.md, "Checkpoints and resume").
 
-usage: check_resume.py CDBCM_MILL WORK_DIR SCENARIO
-
 Every scenario first makes (or reuses) run A, uninterrupted, in WORK_DIR/A; then interrupts a
 second run of the same config in one way, resumes it with --resume, and requires its
 timeseries.csv, breakage_events.csv, run.pvd and frames/ to be byte-identical to A's and its
@@ -22,10 +20,13 @@ import subprocess
 import sys
 import time
 
+import cli_common  # tools/cli_common.py, beside this script
+
 ARGS = ["--preset", "demo", "--set", "drum.revolutions=0.02", "--set", "output.samples=10",
         "--set", "output.checkpoint_interval=0.004", "--set", "numerics.time_step=5e-5",
         "--set", "output.vtk_interval=0.005", "--set", "material.c_n=2e3"]
 STEPS = 277  # 0.02 revolutions of the demo drum at h = 5e-5 s
+SCENARIOS = ["reference", "stop", "sigint", "crash", "crash_in_write", "kill9", "mismatch"]
 
 
 def run(mill, out, *extra, expect):
@@ -89,9 +90,12 @@ def signal_run(mill, b, sig):
 
 
 def main():
-    if len(sys.argv) != 4:
-        sys.exit(__doc__)
-    mill, work, scenario = sys.argv[1:]
+    parser = cli_common.parser(__doc__, prog="check_resume.py")
+    cli_common.add_program(parser, "the cdbcm-mill binary")
+    parser.add_argument("work", metavar="WORK_DIR", help="folder of the runs (run A is reused)")
+    parser.add_argument("scenario", metavar="SCENARIO", choices=SCENARIOS, help="one of: " + ", ".join(SCENARIOS))
+    args = parser.parse_args()
+    mill, work, scenario = args.program, args.work, args.scenario
     os.makedirs(work, exist_ok=True)
     if scenario == "reference":  # always fresh: an A left by an older build would mislead
         subprocess.run(["rm", "-rf", os.path.join(work, "A")], check=True)

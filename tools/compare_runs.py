@@ -10,13 +10,14 @@ the wall time; then, for the first two groups, each statistic's difference in un
 seed-to-seed scatter (the standard error of the difference of the means). |difference| < 2 is
 "within seed-to-seed scatter". --json writes the same figures.
 """
-import argparse
 import csv
 import glob
 import json
 import math
 import os
 import sys
+
+import cli_common  # tools/cli_common.py, beside this script
 
 STATISTICS = [
     ("broken_points", "broken points"),
@@ -55,7 +56,7 @@ def mean_std(values):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli_common.parser(__doc__)
     ap.add_argument("--group", action="append", required=True, help="NAME=GLOB of run folders")
     ap.add_argument("--json")
     args = ap.parse_args()

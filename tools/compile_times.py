@@ -9,7 +9,6 @@ the build's wall time is printed too, with the load average, for what it is wort
 
     tools/compile_times.py [--build-dir build/compile-times] [--jobs 2] [--top 10] [--json out.json]
 """
-import argparse
 import collections
 import json
 import os
@@ -18,9 +17,11 @@ import subprocess
 import sys
 import time
 
+import cli_common  # tools/cli_common.py, beside this script
+
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = cli_common.parser(__doc__)
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     ap.add_argument("--build-dir", default=os.path.join(root, "build", "compile-times"))
     ap.add_argument("--jobs", type=int, default=2)

@@ -11,12 +11,13 @@ CASES are preset names (cdbcm-mill --list-presets), the groups `ball_size` (the 
 `ball_number` (the five ball numbers) and `all` (both studies), or JSON config files (read on top
 of --base-preset, default demo; the case is named after the file).
 """
-import argparse
 import os
 import shlex
 import subprocess
 import sys
 import time
+
+import cli_common  # tools/cli_common.py, beside this script
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 GROUPS = {
@@ -102,7 +103,7 @@ def run_all(program, root, presets, overrides, jobs, base):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = cli_common.parser(__doc__)
     parser.add_argument("cases", nargs="+")
     parser.add_argument("--program", default=os.path.join(HERE, "..", "build", "release", "apps", "cdbcm-mill"))
     parser.add_argument("--output-root", default="mill_runs/sweep")

@@ -1,8 +1,6 @@
 #!/usr/bin/env python3
 """Figures of a 03_crush_one_particle run.
 
-Usage: plot_crushing.py RUN_DIR [--dpi N]
-
 Writes in RUN_DIR:
   force_curve.png  F/(C_n D) against approach/D (first seed), the peak and the first split marked
   fragments.png    the final cells coloured by fragment
@@ -14,13 +12,14 @@ import csv
 import json
 import math
 import os
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
+
+import cli_common  # noqa: E402  (tools/cli_common.py, beside this script)
 
 
 def read_rows(path):
@@ -138,15 +137,8 @@ def main(run_dir, dpi):
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    dpi = 100
-    if "--dpi" in args:
-        k = args.index("--dpi")
-        try:
-            dpi = int(args[k + 1])
-        except (IndexError, ValueError):
-            sys.exit("plot_crushing: --dpi needs an integer value")
-        del args[k:k + 2]
-    if len(args) != 1:
-        sys.exit(__doc__)
-    main(args[0], dpi)
+    parser = cli_common.parser(__doc__, prog="plot_crushing.py")
+    cli_common.add_run_dir(parser, "the folder 03_crush_one_particle wrote")
+    cli_common.add_figure_options(parser)
+    args = parser.parse_args()
+    main(args.run_dir, args.dpi)

@@ -1,8 +1,6 @@
 #!/usr/bin/env python3
 """Figure of a 05_custom_law run: bonded_cell (default) against softening_bond on the crushing test.
 
-Usage: plot_custom_law.py RUN_DIR [--dpi N] [--output PATH]
-
 Reads RUN_DIR/force_curve_default.csv, force_curve_softening.csv and strengths.csv and writes
 RUN_DIR/custom_law.png (or PATH): left, F/(C_n D) against approach/D for the first seed, both laws;
 right, the strength F/(C_n D) per seed for both laws. C_n and D are the crushing test's defaults
@@ -11,12 +9,13 @@ right, the strength F/(C_n D) per seed for both laws. C_n and D are the crushing
 import csv
 import os
 import re
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+import cli_common  # noqa: E402  (tools/cli_common.py, beside this script)
 
 
 def read_rows(path):
@@ -90,22 +89,8 @@ def main(run_dir, dpi, output):
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    dpi, output = 100, None
-    for flag in ("--dpi", "--output"):
-        if flag in args:
-            k = args.index(flag)
-            if k + 1 >= len(args):
-                sys.exit(f"plot_custom_law: {flag} needs a value")
-            value = args[k + 1]
-            del args[k:k + 2]
-            if flag == "--dpi":
-                try:
-                    dpi = int(value)
-                except ValueError:
-                    sys.exit("plot_custom_law: --dpi needs an integer value")
-            else:
-                output = value
-    if len(args) != 1:
-        sys.exit(__doc__)
-    main(args[0], dpi, output)
+    parser = cli_common.parser(__doc__, prog="plot_custom_law.py")
+    cli_common.add_run_dir(parser, "the folder 05_custom_law wrote")
+    cli_common.add_figure_options(parser, output=True)
+    args = parser.parse_args()
+    main(args.run_dir, args.dpi, args.output)

@@ -1,8 +1,7 @@
 #!/usr/bin/env python3
 """Figures of a 08_drum_flow run: the last snapshot of the drum and the dynamic angle over time.
 
-Usage: plot_drum_flow.py RUN_DIR   (writes RUN_DIR/snapshot.png, RUN_DIR/angle.png and
-                                    RUN_DIR/drum_flow.png, the two side by side)
+Writes RUN_DIR/snapshot.png, RUN_DIR/angle.png and RUN_DIR/drum_flow.png (the two side by side).
 """
 import csv
 import glob
@@ -15,6 +14,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
+
+import cli_common  # noqa: E402  (tools/cli_common.py, beside this script)
 
 
 def read_rows(path):
@@ -81,6 +82,6 @@ def main(run_dir):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit(__doc__)
-    main(sys.argv[1])
+    parser = cli_common.parser(__doc__, prog="plot_drum_flow.py")
+    cli_common.add_run_dir(parser, "the folder 08_drum_flow wrote")
+    main(parser.parse_args().run_dir)

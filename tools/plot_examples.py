@@ -1,8 +1,6 @@
 #!/usr/bin/env python3
 """Figures of the example programs that have no plot script of their own.
 
-Usage: plot_examples.py EXAMPLE RUN_DIR [--output PNG] [--dpi N]
-
 EXAMPLE (the program that wrote RUN_DIR) and what is drawn, in RUN_DIR/EXAMPLE.png by default:
   01_drop                height of the square's lowest side against time (trajectory.csv), the
                          first four apexes marked with their ratio to the previous one
@@ -27,6 +25,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 from matplotlib.colors import LinearSegmentedColormap  # noqa: E402
+
+import cli_common  # noqa: E402  (tools/cli_common.py, beside this script)
 
 # Intact green to fully broken black, as tools/plot_mill.py.
 DAMAGE = LinearSegmentedColormap.from_list("damage", ["#2ca02c", "#d4d400", "#d62728", "#000000"])
@@ -208,28 +208,14 @@ PLOTS = {
 
 
 def main(argv):
-    args = list(argv)
-    dpi, output = 100, None
-    for flag in ("--dpi", "--output"):
-        if flag in args:
-            k = args.index(flag)
-            if k + 1 >= len(args):
-                sys.exit(f"plot_examples: {flag} needs a value")
-            value = args[k + 1]
-            del args[k:k + 2]
-            if flag == "--dpi":
-                try:
-                    dpi = int(value)
-                except ValueError:
-                    sys.exit("plot_examples: --dpi needs an integer value")
-            else:
-                output = value
-    if len(args) != 2 or args[0] not in PLOTS:
-        sys.exit(__doc__)
-    name, run_dir = args
-    fig = PLOTS[name](run_dir)
-    path = output or os.path.join(run_dir, name + ".png")
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    p = cli_common.parser(__doc__, prog="plot_examples.py")
+    p.add_argument("example", metavar="EXAMPLE", choices=sorted(PLOTS), help="the program that wrote RUN_DIR")
+    cli_common.add_run_dir(p, "the folder it wrote")
+    cli_common.add_figure_options(p, output=True)
+    args = p.parse_args(argv)
+    fig = PLOTS[args.example](args.run_dir)
+    path = args.output or os.path.join(args.run_dir, args.example + ".png")
+    fig.savefig(path, dpi=args.dpi, bbox_inches="tight")
     plt.close(fig)
     print(f"wrote {path}")
 

@@ -13,13 +13,14 @@ and in each run folder:
                         green to black, balls grey, force chains as lines whose width is
                         proportional to the normal force (Figs. 4, 5 and 9)
 """
-import argparse
 import csv
 import json
 import math
 import os
 import sys
 import xml.etree.ElementTree as ET
+
+import cli_common  # tools/cli_common.py, beside this script
 
 import matplotlib
 
@@ -169,7 +170,7 @@ def plot_snapshot(run_dir):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = cli_common.parser(__doc__)
     parser.add_argument("runs", nargs="+")
     parser.add_argument("--out")
     args = parser.parse_args()
