@@ -75,22 +75,17 @@ std::optional<int> parse(int argc, char** argv, options& o) {
       "a checkpoint is written, --resume continues), 2 on a bad option, key or value.\n");
   bool list_presets = false;
   app.add_option("--preset", o.preset, "start from a preset (see --list-presets)")->type_name("NAME");
-  app.add_option("--config", o.configs,
-                 "JSON config read on top of the preset (docs/mill.md); may be repeated")
+  app.add_option("--config", o.configs, "JSON config read on top of the preset (docs/mill.md); repeatable")
       ->type_name("FILE")
       ->allow_extra_args(false)
       ->default_str("");
-  app.add_option(
-         "--set", o.overrides,
-         "override one key after the files, e.g. --set drum.revolutions=1 --set seed=7; may be repeated")
+  app.add_option("--set", o.overrides, "override one key after the files (drum.rpm=40, seed=7); repeatable")
       ->type_name("KEY=VALUE")
       ->allow_extra_args(false)
       ->default_str("");
   cli::add_output_dir(app, o.output_dir)->default_str("mill_runs/<preset>");
-  app.add_flag("--resume", o.resume,
-               "continue the run in --output-dir from its checkpoint.bin (same options)");
-  app.add_flag("--build-only", o.build_only,
-               "build the sample without settling, print the builder report as JSON, exit");
+  app.add_flag("--resume", o.resume, "continue the run in --output-dir from its checkpoint (same options)");
+  app.add_flag("--build-only", o.build_only, "build the sample, print the builder report as JSON and exit");
   app.add_flag("--list-presets", list_presets, "print the names of the presets and exit");
   const std::string aids = "Test aids";
   const auto steps = CLI::Range(std::uint64_t{1}, std::numeric_limits<std::uint64_t>::max());
