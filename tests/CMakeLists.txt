@@ -169,6 +169,10 @@ foreach(entry IN LISTS cdbcm_cli_programs)
   set_tests_properties(cli/${shown}/help cli/${shown}/version cli/${shown}/unknown_option cli/${shown}/bad_value
                        PROPERTIES LABELS cli)
 endforeach()
+add_test(NAME cli/headers_do_not_include_cli11
+         COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include
+                 -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/no_cli11_in_headers.cmake")
+set_tests_properties(cli/headers_do_not_include_cli11 PROPERTIES LABELS cli)
 if(CDBCM_BUILD_APPS)
   # --opt=value and --opt value are the same; --set takes a bare word as a string (a number key
   # then says it wanted a number, naming the key and the word).

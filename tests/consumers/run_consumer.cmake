@@ -12,6 +12,7 @@ function(run)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "command failed (${rc}): ${ARGV}\n${out}\n${err}")
   endif()
+  set(out "${out}" PARENT_SCOPE)
 endfunction()
 
 set(consumer "${CMAKE_CURRENT_LIST_DIR}/project")

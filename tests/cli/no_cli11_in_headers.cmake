@@ -1,0 +1,16 @@
+# Script mode: INCLUDE_DIR. CLI11 is a dependency of the programs, never of the library: fails if
+# a header under include/ includes it (a user of find_package(cdbcm) would then need it too).
+file(GLOB_RECURSE headers "${INCLUDE_DIR}/*.hpp" "${INCLUDE_DIR}/*.h")
+set(offenders "")
+foreach(header IN LISTS headers)
+  file(STRINGS "${header}" hits REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](CLI/|CLI11)")
+  if(hits)
+    list(APPEND offenders "${header}: ${hits}")
+  endif()
+endforeach()
+if(offenders)
+  string(REPLACE ";" "\n" offenders "${offenders}")
+  message(FATAL_ERROR "headers under include/ include CLI11:\n${offenders}")
+endif()
+list(LENGTH headers count)
+message(STATUS "none of the ${count} headers under include/ includes CLI11")
