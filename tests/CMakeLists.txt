@@ -184,7 +184,11 @@ if(CDBCM_BUILD_APPS)
            COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:cdbcm-mill>
                    "-DARGS=--set@@drum.rpm=fast@@--build-only" -DSTATUS=2
                    "-DREGEX=^cdbcm-mill: drum\\.rpm: expected a number, got a string \\(\"fast\"\\)" ${check})
-  set_tests_properties(cli/cdbcm-mill/equals_form cli/cdbcm-mill/set_bare_word PROPERTIES LABELS cli)
+  add_test(NAME cli/cdbcm-mill/negative_seed
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:cdbcm-mill> "-DARGS=--seed@@-1@@--build-only"
+                   -DSTATUS=2 "-DREGEX=^cdbcm-mill: --seed: must not be negative, got -1" ${check})
+  set_tests_properties(cli/cdbcm-mill/equals_form cli/cdbcm-mill/set_bare_word cli/cdbcm-mill/negative_seed
+                       PROPERTIES LABELS cli)
 endif()
 
 # libFuzzer harness of the FC2D reader: built only by clang; the CTest case replays the

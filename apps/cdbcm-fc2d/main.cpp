@@ -68,7 +68,8 @@ std::optional<int> parse_arguments(int argc, char** argv, arguments& a) {
   app.add_option("--update", update, "rows: b_c from block row c; incremental: keep u = W r + q up to date")
       ->type_name("rows|incremental")
       ->check(CLI::IsMember({"rows", "incremental"}));
-  app.add_option("--solution-out", a.solution_out,
+  // --output-dir is the name every other program gives its output folder.
+  app.add_option("--solution-out,--output-dir", a.solution_out,
                  "write DIR/<name>.r.txt: 2 nc impulses, normal then tangent per contact")
       ->type_name("DIR");
   app.add_option("FILE", a.files, "FC2D problem files (Siconos' test-suite format)")

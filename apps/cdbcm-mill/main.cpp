@@ -84,6 +84,10 @@ std::optional<int> parse(int argc, char** argv, options& o) {
       ->allow_extra_args(false)
       ->default_str("");
   cli::add_output_dir(app, o.output_dir)->default_str("mill_runs/<preset>");
+  // --seed S is --set seed=S, spelt as in the examples; it goes before the --set list, so an
+  // explicit --set seed=... still wins, as a later --set always does.
+  std::uint64_t seed = 0;
+  CLI::Option* seed_option = cli::add_seed(app, seed)->default_str("the preset's, 1");
   app.add_flag("--resume", o.resume, "continue the run in --output-dir from its checkpoint (same options)");
   app.add_flag("--build-only", o.build_only, "build the sample, print the builder report as JSON and exit");
   app.add_flag("--list-presets", list_presets, "print the names of the presets and exit");
@@ -112,6 +116,7 @@ std::optional<int> parse(int argc, char** argv, options& o) {
     for (const auto name : mill::preset_names()) std::printf("%.*s\n", int(name.size()), name.data());
     return 0;
   }
+  if (*seed_option) o.overrides.insert(o.overrides.begin(), "seed=" + std::to_string(seed));
   if (o.output_dir.empty()) o.output_dir = fs::path("mill_runs") / o.preset;
   return std::nullopt;
 }
