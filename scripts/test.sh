@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs dependencies, builds cdbcm in Release and runs the whole test suite, then
-# builds and runs the suite again under AddressSanitizer + UndefinedBehaviorSanitizer,
+# builds and runs the suite again with GCC -march=native -ffp-contract=fast and with Clang,
+# then under AddressSanitizer + UndefinedBehaviorSanitizer,
 # and smoke-runs the benchmark binary. Exits non-zero on the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."

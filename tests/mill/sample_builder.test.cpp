@@ -49,7 +49,7 @@ TEST_CASE("the builder places what the config asks for and tessellates it into b
   CHECK(r.d0_number_mean < c.powder.d_max);
 }
 
-TEST_CASE("the same seed builds the same sample; another seed another") {
+TEST_CASE("the same seed builds the same sample, another seed another") {
   mill::mill_config c = small_mill();
   c.output.settle_max_time = 0.06;
   const auto a = mill::build_sample(c, {}, false), b = mill::build_sample(c, {}, false);

@@ -137,10 +137,14 @@ TEST_SUITE("physics/build_independence") {
     const demo_statistics s = demo_first_steps(1);
     MESSAGE("cells " << s.cells << ", frictional points " << s.frictional_points << ", bond points "
                      << s.bond_points << ", deepest overlap " << s.deepest << " m");
-    // Seeds 1-6 on the default build: see the scatter case below; seed 1 gives these values.
-    CHECK(s.cells == doctest::Approx(716).epsilon(0.02));
-    CHECK(s.frictional_points == doctest::Approx(497).epsilon(0.10));
-    CHECK(s.bond_points == doctest::Approx(2912).epsilon(0.02));
+    // Seeds 1-6 on the default build: cells 716-723 (standard deviation 0.4 %), frictional points
+    // per step 382.6-461.2 (mean 428.8, standard deviation 27, 6.3 %), bond points 2928-2988
+    // (standard deviation 0.8 %), deepest overlap 2.2e-6 to 2.6e-5 m. Seed 1 gives 723 cells, 434.65
+    // frictional and 2984 bond points; the tolerances are three standard deviations of the seed
+    // scatter. The faulty normals gave four times the points.
+    CHECK(s.cells == doctest::Approx(723).epsilon(0.015));
+    CHECK(s.frictional_points == doctest::Approx(434.65).epsilon(0.19));
+    CHECK(s.bond_points == doctest::Approx(2984).epsilon(0.025));
     CHECK(s.deepest < 1.25e-4);  // a quarter of d_cell = 0.5 mm
   }
 
