@@ -26,12 +26,14 @@ echo "cdbcm_bench: every registered case ran but the $(build/release/benchmarks/
   --benchmark_list_tests --benchmark_filter="$heavy" | wc -l) whole-scene studies ($heavy)"
 
 # The physics must not depend on the compiler or its flags (docs/decisions.md): the whole suite
-# again with GCC at -march=native -ffp-contract=fast, then with Clang. Benchmarks and examples
-# are left out of these two builds (they add compile time and no physics check).
+# again with GCC at -march=native -ffp-contract=fast, then with Clang. Benchmarks, examples and
+# programs are left out of these two builds, as of the sanitizer build: they add compile time and
+# no physics check (the demo mill's first steps are in tests/physics/build_independence).
 phase_start=$(date +%s)
 echo "== GCC -march=native -ffp-contract=fast build"
 cmake -S . -B build/native -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-march=native -DCDBCM_FP_CONTRACT=fast \
-  -DCDBCM_WARNINGS_AS_ERRORS=ON -DCDBCM_BUILD_BENCHMARKS=OFF -DCDBCM_BUILD_EXAMPLES=OFF >/dev/null
+  -DCDBCM_WARNINGS_AS_ERRORS=ON -DCDBCM_BUILD_BENCHMARKS=OFF -DCDBCM_BUILD_EXAMPLES=OFF \
+  -DCDBCM_BUILD_APPS=OFF >/dev/null
 cmake --build build/native -j "$jobs"
 echo "== GCC -march=native -ffp-contract=fast tests"
 ctest --test-dir build/native -j "$jobs" --output-on-failure --timeout 900 -LE consumers
@@ -40,7 +42,8 @@ echo "== GCC -march=native -ffp-contract=fast: $(( $(date +%s) - phase_start )) 
 phase_start=$(date +%s)
 echo "== Clang build"
 cmake -S . -B build/clang -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
-  -DCDBCM_WARNINGS_AS_ERRORS=ON -DCDBCM_BUILD_BENCHMARKS=OFF -DCDBCM_BUILD_EXAMPLES=OFF >/dev/null
+  -DCDBCM_WARNINGS_AS_ERRORS=ON -DCDBCM_BUILD_BENCHMARKS=OFF -DCDBCM_BUILD_EXAMPLES=OFF \
+  -DCDBCM_BUILD_APPS=OFF >/dev/null
 cmake --build build/clang -j "$jobs"
 echo "== Clang tests"
 ctest --test-dir build/clang -j "$jobs" --output-on-failure --timeout 900 -LE consumers
