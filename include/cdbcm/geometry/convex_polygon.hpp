@@ -58,9 +58,7 @@ class convex_polygon {
   /// Edge k runs from vertex k to vertex k+1.
   vec2 edge(std::size_t k) const { return vertices_[(k + 1) % size()] - vertices_[k]; }
   /// Outward unit normal of edge k.
-  vec2 edge_normal(std::size_t k) const {
-    return edge_unit_normal(edge(k));
-  }
+  vec2 edge_normal(std::size_t k) const { return edge_unit_normal(edge(k)); }
 
   /// Area (m^2).
   double area() const { return area_; }
