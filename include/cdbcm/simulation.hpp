@@ -35,6 +35,7 @@
 #include "cdbcm/solver/contact_row.hpp"
 #include "cdbcm/solver/nlgs.hpp"
 #include "cdbcm/solver/parameters.hpp"
+#include "cdbcm/solver/rigid_fragments.hpp"
 #include "cdbcm/solver/warm_start.hpp"
 
 namespace cdbcm {
@@ -48,6 +49,8 @@ struct simulation_parameters {
   double verlet_skin = 1.25e-4;      ///< extra broad-phase margin (m), >= 0
   std::uint64_t seed = 0;            ///< seeds the sweep order (and nothing else here)
   solver::solver_parameters solver;  ///< NLGS tolerance, sweep cap, convergence norm
+  /// Bonded cells as cells (the reference) or intact fragments as rigid bodies (solver/rigid_fragments.hpp).
+  solver::fragment_parameters fragments;
 
   /// Throws input_error naming the field of the first parameter out of range.
   void validate() const {
@@ -58,6 +61,7 @@ struct simulation_parameters {
     require_non_negative("alert_distance", alert_distance);
     require_non_negative("verlet_skin", verlet_skin);
     solver.validate();
+    fragments.validate();
   }
 };
 
@@ -104,9 +108,10 @@ struct step_report {
   std::uint32_t separating_points = 0;
   std::uint32_t broken_points = 0;  ///< bonded points that broke in this step
   // Wall-clock time spent in each stage (s), for profiling and the benchmarks' counters.
-  double detection_seconds = 0;  ///< broad and narrow phase
-  double prepare_seconds = 0;    ///< contact rows, warm start, restitution shifts
-  double solve_seconds = 0;      ///< the NLGS sweeps
+  double detection_seconds = 0;       ///< broad and narrow phase
+  double prepare_seconds = 0;         ///< contact rows, warm start, restitution shifts
+  double solve_seconds = 0;           ///< the NLGS sweeps (with the rigid fragments' reduction and checks)
+  solver::fragment_report fragments;  ///< locks, checks, unlocks and re-solves of the rigid fragments
 };
 
 /// The composed Contact Dynamics simulator: rigid convex polygons, drum and plane walls, and the
@@ -130,6 +135,7 @@ class simulation {
     params_.validate();
     law_.validate();
     restitution_.validate();
+    fragments_.set_parameters(params_.fragments);
   }
 
   // --- scene ---------------------------------------------------------------------------------
@@ -183,6 +189,7 @@ class simulation {
                               law_.make_bond_point(length)});
     }
     exclude_pair(a, b);
+    fragments_.topology_changed();
     return index;
   }
 
@@ -229,6 +236,7 @@ class simulation {
     }
     bonds_[k].alive = false;
     restore_pair(bonds_[k].a, bonds_[k].b);
+    fragments_.topology_changed();
   }
 
   /// Number of bonds ever added.
@@ -275,6 +283,8 @@ class simulation {
   const law_type& law() const { return law_; }
   /// The restitution rule instance.
   const restitution_type& restitution() const { return restitution_; }
+  /// The fragments of glued cells and which are solved as rigid bodies (with fragments.mode = rigid).
+  const solver::rigid_fragments& fragments() const { return fragments_; }
 
   /// Simulated time (s).
   double time() const { return time_; }
@@ -323,7 +333,7 @@ class simulation {
   template <class Archive>
   void serialize(Archive& ar) {
     const solver::solver_parameters& sp = params_.solver;
-    const double tag[12] = {params_.time_step,
+    const double tag[14] = {params_.time_step,
                             params_.theta,
                             params_.gravity.x(),
                             params_.gravity.y(),
@@ -334,9 +344,13 @@ class simulation {
                             sp.max_factor,
                             static_cast<double>(sp.max_iterations),
                             static_cast<double>(sp.min_iterations) + 1e-3 * sp.check_every,
-                            sp.relaxation};
+                            sp.relaxation,
+                            static_cast<double>(params_.fragments.mode),
+                            params_.fragments.relock_steps + 1e-6 * params_.fragments.check_max_iterations};
     if constexpr (Archive::loading)
-      ar.expect(tag, "simulation parameters (time step, theta, gravity, alert distance, skin, seed, solver)");
+      ar.expect(
+          tag,
+          "simulation parameters (time step, theta, gravity, alert distance, skin, seed, solver, fragments)");
     else
       ar.io(tag);
     ar.io(time_);
@@ -366,6 +380,7 @@ class simulation {
     ar.io(bond_offset_t_);
     ar.io(impulse_floor_);
     ar.io(velocity_floor_);
+    ar.io(fragments_);
     if constexpr (requires { sweep_.serialize(ar); }) sweep_.serialize(ar);
   }
 
@@ -377,6 +392,10 @@ class simulation {
     // The ground slot (index n) is never written: walls act through zero inverse masses.
     auto vel = bodies_.velocities();
 
+    step_report report;
+    report.step = step_;
+    if (fragments_.enabled()) begin_fragments(report);
+
     // 1-2. Free velocity and intermediate configuration.
     velocity_minus_.assign(vel.begin(), vel.end());
     q_mid_.resize(n);
@@ -385,12 +404,14 @@ class simulation {
       const auto& vm = velocity_minus_[b];
       q_mid_[b] = bodies_.position(b) + (1 - theta) * h * geometry::vec2(vm.vx, vm.vy);
       phi_mid_[b] = bodies_.angle(b) + (1 - theta) * h * vm.omega;
-      bodies_.update_world_geometry(b, q_mid_[b], phi_mid_[b]);
       if (bodies_.is_dynamic(b)) {
         vel[b].vx += h * params_.gravity.x();
         vel[b].vy += h * params_.gravity.y();
       }
     }
+    // A locked fragment's cells sit where its rigid motion puts them (solver/rigid_fragments.hpp).
+    fragments_.place_midpoint(q_mid_, phi_mid_, velocity_minus_, vel, (1 - theta) * h, h, params_.gravity);
+    for (body::body_index b = 0; b < n; ++b) bodies_.update_world_geometry(b, q_mid_[b], phi_mid_[b]);
     advance_planes((1 - theta) * h);
 
     // 3. Detection.
@@ -398,22 +419,24 @@ class simulation {
     const auto seconds = [](clock::time_point a, clock::time_point b) {
       return std::chrono::duration<double>(b - a).count();
     };
-    step_report report;
-    report.step = step_;
     const auto t0 = clock::now();
     report.neighbour_list_rebuilt = detect();
     report.contacts = static_cast<std::uint32_t>(rows_.size());
 
     // 4. Prepare frames, blocks, shifts, activity and the warm start.
     const auto t1 = clock::now();
+    if (fragments_.enabled()) velocity_free_.assign(vel.begin(), vel.end());
     report.warm_started = prepare(theta * h);
 
     // 5. Solve.
     const auto t2 = clock::now();
     sweep_.begin_step(derive_seed(params_.seed, step_));
-    report.solve = solver::nlgs_solve<law_type, sweep_type>(rows_, states_, status_, active_, vel, law_,
-                                                            sweep_, theta * h, h, params_.solver,
-                                                            impulse_floor_, velocity_floor_, work_);
+    if (fragments_.enabled())
+      report.solve = solve_with_fragments(report.fragments);
+    else
+      report.solve = solver::nlgs_solve<law_type, sweep_type>(rows_, states_, status_, active_, vel, law_,
+                                                              sweep_, theta * h, h, params_.solver,
+                                                              impulse_floor_, velocity_floor_, work_);
     const auto t3 = clock::now();
     just_broke_.assign(rows_.size(), 0);
     advance_bonds(report);
@@ -428,6 +451,7 @@ class simulation {
       const geometry::vec2 x = q_mid_[b] + theta * h * geometry::vec2(vel[b].vx, vel[b].vy);
       bodies_.set_position(b, x, phi_mid_[b] + theta * h * vel[b].omega);
     }
+    fragments_.end_step(bodies_, theta * h);
     advance_planes(theta * h);
     for (auto& d : drums_) d.angle += d.omega * h;
 
@@ -438,6 +462,42 @@ class simulation {
   }
 
  private:
+  // Rebuilds the fragments from the interfaces whose two points are intact (when they changed) and
+  // locks those that are due.
+  void begin_fragments(step_report& report) {
+    glued_bonds_.clear();
+    if constexpr (laws::BondingLaw<law_type>) {
+      for (std::uint32_t k = 0; k < bonds_.size(); ++k)
+        if (bonds_[k].alive && law_type::is_bonded(bond_points_[2 * k].state) &&
+            law_type::is_bonded(bond_points_[2 * k + 1].state))
+          glued_bonds_.push_back({bonds_[k].a, bonds_[k].b, 2 * k});
+    }
+    const auto glue = [this](std::uint32_t p) {
+      const auto& bp = bond_points_[p];
+      return solver::glue_point{bonds_[p / 2].a, bonds_[p / 2].b, bp.local_a, bp.local_b, bp.normal_b};
+    };
+    report.fragments.relocks = fragments_.begin_step(bodies_, glued_bonds_, glue);
+  }
+
+  // The solve with locked fragments as rigid bodies (solver/rigid_fragments.hpp).
+  solver::solve_report solve_with_fragments(solver::fragment_report& report) {
+    row_positions_.resize(rows_.size());
+    row_glue_.resize(rows_.size());
+    for (std::size_t a = 0; a < rows_.size(); ++a) {
+      row_positions_[a] = infos_[a].position;
+      row_glue_[a] = solver::no_glue;
+      if constexpr (laws::BondingLaw<law_type>)
+        if (infos_[a].source == contact_source::bond && law_type::is_bonded(states_[a]))
+          row_glue_[a] = infos_[a].source_index;
+    }
+    const solver::fragment_step<point_state> s{
+        rows_,          states_, status_, active_, row_positions_, row_glue_, bodies_.velocities(),
+        velocity_free_, q_mid_};
+    const double h = params_.time_step;
+    return fragments_.solve(s, bodies_, law_, sweep_, params_.theta * h, h, params_.solver, impulse_floor_,
+                            velocity_floor_, work_, report);
+  }
+
   void advance_planes(double dt) {
     for (auto& p : planes_) p.point += dt * p.velocity;
   }
@@ -535,6 +595,7 @@ class simulation {
         if (!law_.advance(bp.state, u_minus, u_plus, status_[a], h, theta)) continue;
         ++report.broken_points;
         just_broke_[a] = 1;
+        fragments_.topology_changed();
         const std::uint32_t k = infos_[a].source_index / 2;
         const breakage_mode mode = std::abs(bp.state.delta_n) >= std::abs(bp.state.delta_t)
                                        ? breakage_mode::tension
@@ -730,6 +791,12 @@ class simulation {
   std::vector<double> bond_offset_t_;  // per bond point: tangential offset t.(x_i - x_j) (m)
   double impulse_floor_ = 0;
   double velocity_floor_ = 0;
+  // Rigid fragments (fragments.mode = rigid): the reduction and its per-step inputs.
+  solver::rigid_fragments fragments_;
+  std::vector<solver::glued_bond> glued_bonds_;
+  std::vector<body::body_velocity> velocity_free_;
+  std::vector<geometry::vec2> row_positions_;
+  std::vector<std::uint32_t> row_glue_;
 };
 
 }  // namespace cdbcm
