@@ -81,6 +81,12 @@ std::optional<int> parse(int argc, char** argv, options& o) {
       ->type_name("V")
       ->check(cli::positive);
   app.add_option("--time-step", s.time_step, "time step (s)")->type_name("H")->check(cli::positive);
+  std::string fragments = "cells";
+  app.add_option("--fragments", fragments,
+                 "cells: every cell swept (the reference); rigid: an intact fragment solved as one rigid body, "
+                 "its bonds checked exactly (docs/theory.md)")
+      ->type_name("MODE")
+      ->check(CLI::IsMember({"cells", "rigid"}));
   cli::add_seed(app, s.seed)->description("tessellation seed (the first one with --seeds)");
   app.add_option("--seeds", o.seeds, "run seeds S .. S+N-1 and write strengths.csv")
       ->type_name("N")
@@ -91,6 +97,7 @@ std::optional<int> parse(int argc, char** argv, options& o) {
   s.envelope = envelope == "shifted_cone" ? cdbcm::laws::cohesive_envelope::shifted_cone
                : envelope == "box"        ? cdbcm::laws::cohesive_envelope::box
                                           : cdbcm::laws::cohesive_envelope::mohr_coulomb;
+  s.fragments = fragments == "rigid" ? cdbcm::solver::fragment_mode::rigid : cdbcm::solver::fragment_mode::cells;
   if (o.output_dir.empty()) bad_option("--output-dir", "must not be empty");
   if (s.d_cell >= s.diameter)
     bad_option("--d-cell", "must be smaller than --diameter (" + cdbcm::detail::format_value(s.diameter) +

@@ -468,7 +468,8 @@ class simulation {
     glued_bonds_.clear();
     if constexpr (laws::BondingLaw<law_type>) {
       for (std::uint32_t k = 0; k < bonds_.size(); ++k)
-        if (bonds_[k].alive && law_type::is_bonded(bond_points_[2 * k].state) &&
+        if (bonds_[k].alive && bodies_.is_dynamic(bonds_[k].a) && bodies_.is_dynamic(bonds_[k].b) &&
+            law_type::is_bonded(bond_points_[2 * k].state) &&
             law_type::is_bonded(bond_points_[2 * k + 1].state))
           glued_bonds_.push_back({bonds_[k].a, bonds_[k].b, 2 * k});
     }

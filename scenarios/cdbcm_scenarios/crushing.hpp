@@ -47,6 +47,8 @@ struct crushing_spec {
   /// so the run stops early instead of crushing the fragments further.
   double after_split = 0.004;
   std::uint64_t seed = 1;  ///< tessellation seed (and the sweep order's)
+  /// Cells swept one by one (the reference) or intact fragments as rigid bodies.
+  solver::fragment_mode fragments = solver::fragment_mode::cells;
 };
 
 struct crushing_sample {
@@ -118,6 +120,7 @@ run_crushing_with(const crushing_spec& spec, const typename Config::contact_law&
   p.seed = spec.seed;
   p.solver.tolerance = spec.tolerance;
   p.solver.max_iterations = spec.max_iterations;
+  p.fragments.mode = spec.fragments;
   simulation<Config> sim(p, law);
 
   // A flat side down: the vertex opposite sits on top for odd n.

@@ -225,8 +225,8 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 31);
-  CHECK(keys.size() == 31);
+  CHECK(count == 32);
+  CHECK(keys.size() == 32);
   CHECK(keys.count(".seed") == 1);
 }
 

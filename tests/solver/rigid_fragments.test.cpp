@@ -75,9 +75,132 @@ struct drop_scene {
     }
   }
 };
+// The two-cell tests of tests/physics/bonded_cells.test.cpp with both cells dynamic, so that they
+// form a fragment: cell A (width x height) on cell B, a plate of 10 side x side/10 of the same mass
+// when A is a square, glued along its whole base to a still kinematic base K (ten times A's
+// interface, so it never yields). A uniform body force stands for the pull on A; B's own pull goes
+// straight into K.
+constexpr double side = 5e-4, c_n = 1e6, epsilon = 1e-6;
+
+struct pair_scene {
+  bcm_sim sim;
+  body::body_index a = 0, b = 0;
+  double mass = 0;
+};
+
+pair_scene make_pair(solver::fragment_mode mode, const vec2& force, double h, double width = side,
+                     double height = side) {
+  simulation_parameters p;
+  p.time_step = h;
+  p.alert_distance = 1e-5;
+  p.verlet_skin = 1e-5;
+  p.solver.tolerance = 1e-10;
+  p.solver.max_iterations = 2000;
+  p.solver.check_every = 1;
+  p.fragments.mode = mode;
+  const double mass = rho * width * height;
+  p.gravity = force / mass;
+  laws::bonded_cell<> law;
+  law.c_n = c_n;
+  law.epsilon = epsilon;
+  pair_scene s{bcm_sim(p, law), 0, 0, mass};
+  const double plate = 10 * side, thick = mass / (rho * plate);
+  const body::body_index k =
+      s.sim.add_kinematic_body(testing::rectangle(plate, side, {0, -thick - side / 2}), {0, 0});
+  s.b = s.sim.add_body(testing::rectangle(plate, thick, {0, -thick / 2}), rho);
+  s.a = s.sim.add_body(testing::rectangle(width, height, {0, height / 2}), rho);
+  s.sim.add_bond(s.a, s.b, {-width / 2, 0}, {width / 2, 0});
+  s.sim.add_bond(s.b, k, {-plate / 2, -thick}, {plate / 2, -thick});
+  return s;
+}
+
+// Normal force (N/m) of point `end` of bond 0 (A on B).
+double bond_normal_force(const bcm_sim& sim, int end) {
+  int seen = 0;
+  for (std::size_t k = 0; k < sim.contacts().size(); ++k)
+    if (sim.contact_infos()[k].source == contact_source::bond && seen++ == end)
+      return sim.contacts()[k].r_n / sim.parameters().time_step;
+  return std::nan("");
+}
 }  // namespace
 
 TEST_SUITE("solver/rigid_fragments") {
+  TEST_CASE("two cells as a rigid fragment: rigid below C_n l, each point taking half of the pull") {
+    for (const auto mode : {solver::fragment_mode::cells, solver::fragment_mode::rigid}) {
+      CAPTURE(static_cast<int>(mode));
+      auto s = make_pair(mode, {0, 400.0}, 1e-7);  // 400 N/m < C_n l = 500 N/m
+      std::uint32_t locked = 0;
+      for (int k = 0; k < 200; ++k) locked += s.sim.step().fragments.locked;
+      CHECK(locked == (mode == solver::fragment_mode::rigid ? 200u : 0u));
+      CHECK(s.sim.bodies().velocity(s.a).norm() < 1e-12);
+      CHECK(s.sim.bond_alive(0));
+      CHECK(bond_normal_force(s.sim, 0) == doctest::Approx(-200.0).epsilon(1e-6));
+      CHECK(bond_normal_force(s.sim, 1) == doctest::Approx(-200.0).epsilon(1e-6));
+      CHECK(s.sim.breakage_events().empty());
+    }
+  }
+
+  TEST_CASE(
+      "two cells as a rigid fragment: a pull above C_n l unlocks it, opens and breaks at the analytic time") {
+    for (const auto mode : {solver::fragment_mode::cells, solver::fragment_mode::rigid}) {
+      CAPTURE(static_cast<int>(mode));
+      const double force = 1000.0, h = 1e-8;
+      auto s = make_pair(mode, {0, force}, h);
+      const double accel = (force - c_n * side) / s.mass;
+      const double t_break = std::sqrt(2 * epsilon * s.mass / (force - c_n * side));  // 1.425e-6 s
+      double dissipated = 0;
+      int step_of_break = -1;
+      std::uint32_t unlocks = 0;
+      for (int k = 0; k < 400 && step_of_break < 0; ++k) {
+        const auto r = s.sim.step();
+        dissipated -= r.contact_work;
+        unlocks += r.fragments.unlocks;
+        if (k == 50) {
+          CHECK(bond_normal_force(s.sim, 0) == doctest::Approx(-c_n * side / 2).epsilon(1e-9));
+          CHECK(s.sim.bodies().velocity(s.a).y() == doctest::Approx(accel * s.sim.time()).epsilon(1e-6));
+        }
+        if (r.broken_points > 0) step_of_break = k;
+      }
+      REQUIRE(step_of_break >= 0);
+      CHECK(unlocks == (mode == solver::fragment_mode::rigid ? 1u : 0u));
+      CHECK(s.sim.breakage_events().size() == 2);
+      CHECK(s.sim.breakage_events()[0].mode == breakage_mode::tension);
+      CHECK(std::abs(s.sim.time() - t_break) <= 1.5 * h);
+      CHECK(dissipated == doctest::Approx(c_n * side * epsilon).epsilon(0.02));
+    }
+  }
+
+  TEST_CASE("two cells as a rigid fragment: static below C_t l + mu P, sliding and breaking above it") {
+    const double width = side, height = 1e-4, pressure = 200.0, mu = 0.4;
+    const double threshold = c_n * side + mu * pressure;
+    for (const auto mode : {solver::fragment_mode::cells, solver::fragment_mode::rigid}) {
+      CAPTURE(static_cast<int>(mode));
+      {
+        auto s = make_pair(mode, {0.9 * threshold, -pressure}, 1e-7, width, height);
+        std::uint32_t unlocks = 0;
+        for (int k = 0; k < 200; ++k) unlocks += s.sim.step().fragments.unlocks;
+        CHECK(unlocks == 0);
+        CHECK(s.sim.bodies().velocity(s.a).norm() < 1e-12);
+        CHECK(s.sim.bond_alive(0));
+      }
+      {
+        const double pull = 2 * threshold, h = 1e-8;
+        auto s = make_pair(mode, {pull, -pressure}, h, width, height);
+        int steps = 0;
+        while (s.sim.bond_alive(0) && steps < 5000) {
+          s.sim.step();
+          ++steps;
+          if (steps == 20)
+            CHECK(s.sim.bodies().velocity(s.a).x() ==
+                  doctest::Approx((pull - threshold) / s.mass * s.sim.time()).epsilon(1e-6));
+        }
+        REQUIRE_FALSE(s.sim.bond_alive(0));
+        CHECK(s.sim.breakage_events()[0].mode == breakage_mode::shear);
+        CHECK(std::abs(s.sim.time() - std::sqrt(2 * epsilon * s.mass / (pull - threshold))) <= 1.5 * h);
+      }
+    }
+  }
+
   TEST_CASE("the balance of a fragment: rank 3 (cells - 1), and A^+ B balances any balanced load exactly") {
     // Four cells on a 2 x 2 grid of 1 mm squares, glued by four interfaces (two points each).
     const std::vector<vec2> centroids = {{-5e-4, -5e-4}, {5e-4, -5e-4}, {-5e-4, 5e-4}, {5e-4, 5e-4}};

@@ -114,6 +114,10 @@ struct numerics_config {
   int max_iterations = 1000;     ///< NLGS sweeps per step at most
   double alert_distance = 5e-5;  ///< contacts are detected below this gap (m)
   double verlet_skin = 1.25e-4;  ///< neighbour-list skin (m)
+  /// How bonded cells enter the contact solve: "cells" (every cell a body, every bonded point
+  /// swept) or "rigid" (an intact fragment is one rigid body, its bonds checked exactly after the
+  /// solve; solver/rigid_fragments.hpp). Breakage is decided at the cell level either way.
+  std::string fragments = "cells";
   /// Memberwise comparison.
   bool operator==(const numerics_config&) const = default;
 };
@@ -150,7 +154,7 @@ struct mill_config {
 };
 
 /// Calls visit(group, key, member) for every parameter, in file order. group is "" for the
-/// top-level seed. member is a double, int or std::uint64_t lvalue (const if c is const). This is
+/// top-level seed. member is a double, int, std::uint64_t or std::string lvalue (const if c is const). This is
 /// the one list of keys: readers, writers and documentation tests walk it.
 template <class Config, class Visitor>
 requires std::same_as<std::remove_const_t<Config>, mill_config>
@@ -181,6 +185,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "max_iterations", c.numerics.max_iterations);
   visit("numerics", "alert_distance", c.numerics.alert_distance);
   visit("numerics", "verlet_skin", c.numerics.verlet_skin);
+  visit("numerics", "fragments", c.numerics.fragments);
   visit("output", "samples", c.output.samples);
   visit("output", "vtk_interval", c.output.vtk_interval);
   visit("output", "checkpoint_interval", c.output.checkpoint_interval);
@@ -375,6 +380,8 @@ inline void mill_config::validate() const {
   detail::check_int("numerics.max_iterations", numerics.max_iterations, 1, 1000000000);
   check_non_negative("numerics.alert_distance", numerics.alert_distance, "m");
   check_non_negative("numerics.verlet_skin", numerics.verlet_skin, "m");
+  if (numerics.fragments != "cells" && numerics.fragments != "rigid")
+    throw input_error("numerics.fragments", "must be \"cells\" or \"rigid\", got \"" + numerics.fragments + "\"");
 
   detail::check_int("output.samples", output.samples, 1, 1000000000);
   check_non_negative("output.vtk_interval", output.vtk_interval, "s");
