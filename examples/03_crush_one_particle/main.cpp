@@ -81,6 +81,10 @@ std::optional<int> parse(int argc, char** argv, options& o) {
       ->type_name("V")
       ->check(cli::positive);
   app.add_option("--time-step", s.time_step, "time step (s)")->type_name("H")->check(cli::positive);
+  app.add_option("--tolerance", s.tolerance, "NLGS tolerance")->type_name("TOL")->check(cli::positive);
+  app.add_option("--max-iterations", s.max_iterations, "NLGS sweeps per step at most")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1000000000));
   std::string fragments = "cells";
   app.add_option("--fragments", fragments,
                  "cells: every cell swept (the reference); rigid: an intact fragment solved as one rigid body, "

@@ -284,7 +284,7 @@ class simulation {
   /// The restitution rule instance.
   const restitution_type& restitution() const { return restitution_; }
   /// The fragments of glued cells and which are solved as rigid bodies (with fragments.mode = rigid).
-  const solver::rigid_fragments& fragments() const { return fragments_; }
+  const solver::rigid_fragments<point_state>& fragments() const { return fragments_; }
 
   /// Simulated time (s).
   double time() const { return time_; }
@@ -495,8 +495,8 @@ class simulation {
         rows_,          states_, status_, active_, row_positions_, row_glue_, bodies_.velocities(),
         velocity_free_, q_mid_};
     const double h = params_.time_step;
-    return fragments_.solve(s, bodies_, law_, sweep_, params_.theta * h, h, params_.solver, impulse_floor_,
-                            velocity_floor_, work_, report);
+    return fragments_.solve(s, bodies_, law_, sweep_, derive_seed(params_.seed, step_), params_.theta * h, h,
+                            params_.solver, impulse_floor_, velocity_floor_, work_, report);
   }
 
   void advance_planes(double dt) {
@@ -793,7 +793,7 @@ class simulation {
   double impulse_floor_ = 0;
   double velocity_floor_ = 0;
   // Rigid fragments (fragments.mode = rigid): the reduction and its per-step inputs.
-  solver::rigid_fragments fragments_;
+  solver::rigid_fragments<point_state> fragments_;
   std::vector<solver::glued_bond> glued_bonds_;
   std::vector<body::body_velocity> velocity_free_;
   std::vector<geometry::vec2> row_positions_;

@@ -77,3 +77,21 @@ TEST_CASE("crushing conserves the particle's area and is reproducible with its s
   other.seed = 3;
   CHECK(run_crushing(other).peak_force != a.peak_force);
 }
+
+TEST_CASE("rigid fragments crush at the peak force of the cell-level solve") {
+  // The whole 30-seed comparison is in docs/validation.md ("Rigid fragments"): 29 seeds identical,
+  // the last within 0.23 %. The platens' prescribed approach cannot be met by a rigid particle, so
+  // the fragment unlocks at first contact and the step is solved again from the same warm start as
+  // the cell-level solve; relocking in the load-free intervals is what may still differ.
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    CAPTURE(seed);
+    crushing_spec s;
+    s.seed = seed;
+    crushing_spec rigid = s;
+    rigid.fragments = solver::fragment_mode::rigid;
+    const auto a = run_crushing(s), b = run_crushing(rigid);
+    REQUIRE(a.approach_at_split > 0);
+    CHECK(b.approach_at_split > 0);
+    CHECK(b.peak_force == doctest::Approx(a.peak_force).epsilon(0.02));
+  }
+}

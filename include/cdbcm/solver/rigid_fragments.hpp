@@ -121,6 +121,8 @@ struct fragment_step {
 };
 
 /// The fragments of a simulation's bonded cells, which of them are locked, and the reduced solve.
+/// PointState is the contact law's per-point state.
+template <class PointState>
 class rigid_fragments {
  public:
   /// The settings (validated).
@@ -204,9 +206,11 @@ class rigid_fragments {
   /// The contact solve of the step: the plain NLGS when no fragment is locked, the reduced solve
   /// with its checks and re-solves otherwise. Leaves every row's impulse and status and every
   /// cell's velocity as a cell-level solve would (internal points: their checked impulses).
+  /// `sweep_seed` seeds the sweep order before every solve, so that a re-solve with nothing left
+  /// locked is the very solve of `cells` mode.
   template <laws::ContactLaw Law, sweep::SweepOrder Sweep>
   solve_report solve(const fragment_step<typename Law::point_state>& s, const body::body_store& bodies,
-                     const Law& law, Sweep& order, double theta_h, double time_step,
+                     const Law& law, Sweep& order, std::uint64_t sweep_seed, double theta_h, double time_step,
                      const solver_parameters& params, double impulse_floor, double velocity_floor,
                      nlgs_workspace& work, fragment_report& report) {
     using clock = std::chrono::steady_clock;
@@ -214,11 +218,15 @@ class rigid_fragments {
       return std::chrono::duration<double>(b - a).count();
     };
     classify(s);
+    for (group& g : groups_) g.unlocked_now = false;
+    warm_.resize(s.rows.size());
+    for (const std::uint32_t a : s.active) warm_[a] = {s.rows[a].r_t, s.rows[a].r_n};
     solve_report total;
     total.active_points = static_cast<std::uint32_t>(s.active.size());
     for (int round = 0;; ++round) {
       if (round > 0) {
         ++report.resolves;
+        order.begin_step(sweep_seed);
         reapply_impulses(s);
       }
       const auto t0 = clock::now();
@@ -235,9 +243,9 @@ class rigid_fragments {
         total.max_change = r.max_change;
         break;
       }
-      const solve_report r =
-          nlgs_solve<Law, Sweep>(reduced_rows_, s.states, s.status, reduced_active_, reduced_velocities_, law,
-                                 order, theta_h, time_step, params, impulse_floor, velocity_floor, work);
+      const solve_report r = nlgs_solve<Law, Sweep>(reduced_rows_, reduced_states_, reduced_status_,
+                                                    reduced_active_, reduced_velocities_, law, order, theta_h,
+                                                    time_step, params, impulse_floor, velocity_floor, work);
       total.iterations += r.iterations;
       total.converged = r.converged;
       total.mean_change = r.mean_change;
@@ -301,7 +309,8 @@ class rigid_fragments {
     std::vector<body::body_index> cells;  // ascending
     std::vector<std::uint32_t> points;    // internal glue points
     bool locked = false;
-    bool all_stuck = false;  // this step: every internal point intact and sticking
+    bool all_stuck = false;     // this step: every internal point intact and sticking
+    bool unlocked_now = false;  // unlocked by this round's check
     int streak = 0;
     double mass = 0, inertia = 0;  // kg/m; kg m about the centroid
     geometry::vec2 x{0, 0}, x_mid{0, 0}, v{0, 0};
@@ -488,7 +497,10 @@ class rigid_fragments {
     return p != no_glue && std::binary_search(g.points.begin(), g.points.end(), p);
   }
 
+  bool just_unlocked(std::size_t g) const { return groups_[g].unlocked_now; }
+
   void unlock(group& g) {
+    g.unlocked_now = g.locked;
     g.locked = false;
     g.streak = 0;
   }
@@ -574,13 +586,20 @@ class rigid_fragments {
       f.inv_mass = 1.0 / g.mass;
       f.inv_inertia = 1.0 / g.inertia;
     }
-    reduced_rows_.assign(s.rows.begin(), s.rows.end());
-    reduced_active_.clear();
+    // The reduced rows are packed: the sweep then walks a contiguous array, not the scattered
+    // external rows among every internal one.
+    reduced_rows_.clear();
+    reduced_states_.clear();
+    reduced_status_.clear();
+    reduced_index_.clear();
     for (const std::uint32_t a : s.active) {
       const std::int32_t inside = internal_of_[a];
       if (inside >= 0 && groups_[static_cast<std::size_t>(inside)].locked) continue;
-      reduced_active_.push_back(a);
-      contact_row& c = reduced_rows_[a];
+      reduced_index_.push_back(a);
+      reduced_rows_.push_back(s.rows[a]);
+      reduced_states_.push_back(s.states[a]);
+      reduced_status_.push_back(s.status[a]);
+      contact_row& c = reduced_rows_.back();
       const std::int32_t gi = fragment_of(c.i), gj = fragment_of(c.j);
       const bool li = gi >= 0 && groups_[static_cast<std::size_t>(gi)].locked;
       const bool lj = gj >= 0 && groups_[static_cast<std::size_t>(gj)].locked;
@@ -605,6 +624,9 @@ class rigid_fragments {
       c.w_tn = c.rti * c.rni * bi.inv_inertia + c.rtj * c.rnj * bj.inv_inertia;
       c.w_tt = std::max(c.w_tt, 1e-6 * c.w_nn);
     }
+    reduced_active_.resize(reduced_rows_.size());
+    for (std::size_t k = 0; k < reduced_active_.size(); ++k)
+      reduced_active_[k] = static_cast<std::uint32_t>(k);
     return true;
   }
 
@@ -612,9 +634,11 @@ class rigid_fragments {
   // velocities as solved, the locked cells' velocities from their fragment's rigid motion.
   template <class State>
   void write_back(const fragment_step<State>& s, const body::body_store& bodies) {
-    for (const std::uint32_t a : reduced_active_) {
-      s.rows[a].r_t = reduced_rows_[a].r_t;
-      s.rows[a].r_n = reduced_rows_[a].r_n;
+    for (std::size_t k = 0; k < reduced_index_.size(); ++k) {
+      const std::uint32_t a = reduced_index_[k];
+      s.rows[a].r_t = reduced_rows_[k].r_t;
+      s.rows[a].r_n = reduced_rows_[k].r_n;
+      s.status[a] = reduced_status_[k];
     }
     const std::size_t slots = s.velocities.size();
     for (std::size_t b = 0; b < slots; ++b) {
@@ -667,6 +691,20 @@ class rigid_fragments {
       ++report.unlocks;
       unlocked = true;
     }
+    // The points of an unlocked fragment and its contacts restart from the step's warm start (the
+    // previous step's impulses), as the cell-level solve does: the reduced solve's impulses were
+    // found for a body that could not deform.
+    if (unlocked)
+      for (const std::uint32_t a : s.active) {
+        const contact_row& c = s.rows[a];
+        const std::int32_t gi = fragment_of(c.i), gj = fragment_of(c.j);
+        const bool touches = (gi >= 0 && just_unlocked(static_cast<std::size_t>(gi))) ||
+                             (gj >= 0 && just_unlocked(static_cast<std::size_t>(gj)));
+        if (!touches) continue;
+        s.rows[a].r_t = warm_[a].t;
+        s.rows[a].r_n = warm_[a].n;
+      }
+    for (group& g : groups_) g.unlocked_now = false;
     return unlocked;
   }
 
@@ -814,13 +852,17 @@ class rigid_fragments {
   std::vector<std::uint32_t> internal_start_, internal_rows_, fill_;  // per fragment, its internal rows
   std::vector<std::uint32_t> glue_row_;                               // per glue point: its row this step
   std::vector<body::body_index> slot_of_;  // per fragment: its body slot in the reduced problem
-  std::vector<contact_row> reduced_rows_;
+  std::vector<contact_row> reduced_rows_;  // packed: the active rows outside locked fragments
+  std::vector<PointState> reduced_states_;
+  std::vector<laws::contact_status> reduced_status_;
+  std::vector<std::uint32_t> reduced_index_;  // packed row -> row
   std::vector<std::uint32_t> reduced_active_;
   std::vector<body::body_velocity> reduced_velocities_;
   std::vector<double> external_, rhs_, internal_impulses_;
   std::vector<body::body_velocity> local_velocities_;
   std::vector<std::uint32_t> local_active_;
   std::vector<laws::velocity2> saved_shift_;
+  std::vector<laws::impulse2> warm_;  // per row: the step's warm-start impulse
   nlgs_workspace local_work_;
   sweep::forward forward_;
 };
