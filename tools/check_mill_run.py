@@ -15,7 +15,7 @@ COLUMNS = ["time", "revolutions", "mean_size_ratio", "mean_size_ratio_area_weigh
            "fragments", "broken_bonds", "broken_points", "mean_damage", "kinetic_energy",
            "dissipated_ball_ball", "dissipated_ball_powder", "dissipated_powder_powder", "dissipated_wall_ball",
            "dissipated_wall_powder", "dissipated_bond_breakage", "drum_work", "iterations_mean",
-           "iterations_max", "unconverged_steps", "residual", "contacts"]
+           "iterations_max", "unconverged_steps", "residual", "contacts", "locked_fragments", "unlocks"]
 EVENT_COLUMNS = ["time", "revolution", "x_drum", "y_drum", "parent", "cell_i", "cell_j", "mode"]
 REPORT_KEYS = ["particles", "cells", "bonds", "balls", "powder_area", "ball_area", "ball_to_powder_ratio",
                "filling_degree", "froude_number", "d0_number_mean", "d0_area_weighted", "drum_to_ball_diameter",

@@ -171,6 +171,7 @@ struct run_state {
   double drum_work = 0;
   std::uint64_t broken_points = 0, unconverged = 0, iterations_sum = 0, steps_in_sample = 0;
   int iterations_max = 0;
+  std::uint64_t unlocks = 0;  // rigid fragments unlocked so far (numerics.fragments = rigid)
   double residual = 0;
   std::size_t events_written = 0;
   bcm::sample_measures m0;
@@ -195,6 +196,7 @@ struct run_state {
     ar.io(iterations_sum);
     ar.io(steps_in_sample);
     ar.io(iterations_max);
+    ar.io(unlocks);
     ar.io(residual);
     ar.io(events_written);
     ar.io(m0);
@@ -379,7 +381,8 @@ int main(int argc, char** argv) {
                 "fragments,"
                 "broken_bonds,broken_points,mean_damage,kinetic_energy";
       for (const char* n : class_names) series << ",dissipated_" << n;
-      series << ",drum_work,iterations_mean,iterations_max,unconverged_steps,residual,contacts\n";
+      series << ",drum_work,iterations_mean,iterations_max,unconverged_steps,residual,contacts,locked_fragments,"
+                "unlocks\n";
       events_csv << "time,revolution,x_drum,y_drum,parent,cell_i,cell_j,mode\n";
     }
 
@@ -454,7 +457,8 @@ int main(int argc, char** argv) {
       series << ',' << number(drum_work) << ','
              << number(steps_in_sample ? double(iterations_sum) / double(steps_in_sample) : 0.0) << ','
              << iterations_max << ',' << unconverged << ',' << number(residual) << ','
-             << (last ? last->contacts : 0u) << '\n';
+             << (last ? last->contacts : 0u) << ',' << (last ? last->fragments.locked : 0u) << ',' << st.unlocks
+             << '\n';
       series.flush();
       iterations_sum = 0;
       steps_in_sample = 0;
@@ -525,6 +529,7 @@ int main(int argc, char** argv) {
       iterations_max = std::max(iterations_max, r.solve.iterations);
       ++steps_in_sample;
       unconverged += !r.solve.converged;
+      st.unlocks += r.fragments.unlocks;
       residual = r.solve.mean_change;
       drum_work += r.wall_work;
       const auto rows = sim.contacts();
