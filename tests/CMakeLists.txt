@@ -100,7 +100,7 @@ if(CDBCM_BUILD_APPS)
              COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/check_resume.py" $<TARGET_FILE:cdbcm-mill>
                      "${CDBCM_RESUME_DIR}" reference)
     set_tests_properties(mill/resume_reference PROPERTIES FIXTURES_SETUP mill_resume_reference LABELS mill)
-    foreach(scenario IN ITEMS stop sigint crash crash_in_write kill9 mismatch)
+    foreach(scenario IN ITEMS stop sigint crash crash_in_write kill9 mismatch stop_rigid)
       add_test(NAME mill/resume_${scenario}
                COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/check_resume.py" $<TARGET_FILE:cdbcm-mill>
                        "${CDBCM_RESUME_DIR}" ${scenario})

@@ -26,7 +26,8 @@ ARGS = ["--preset", "demo", "--set", "drum.revolutions=0.02", "--set", "output.s
         "--set", "output.checkpoint_interval=0.004", "--set", "numerics.time_step=5e-5",
         "--set", "output.vtk_interval=0.005", "--set", "material.c_n=2e3"]
 STEPS = 277  # 0.02 revolutions of the demo drum at h = 5e-5 s
-SCENARIOS = ["reference", "stop", "sigint", "crash", "crash_in_write", "kill9", "mismatch"]
+SCENARIOS = ["reference", "stop", "sigint", "crash", "crash_in_write", "kill9", "mismatch", "stop_rigid"]
+RIGID = ["--set", "numerics.fragments=rigid"]  # the stop_rigid scenario: rigid fragments, own reference
 
 
 def run(mill, out, *extra, expect):
@@ -99,6 +100,15 @@ def main():
     os.makedirs(work, exist_ok=True)
     if scenario == "reference":  # always fresh: an A left by an older build would mislead
         subprocess.run(["rm", "-rf", os.path.join(work, "A")], check=True)
+    if scenario == "stop_rigid":  # locks, unlocks and fragment poses must survive a restart too
+        a = os.path.join(work, "A_rigid")
+        b = os.path.join(work, scenario)
+        subprocess.run(["rm", "-rf", a, b], check=True)
+        run(mill, a, *RIGID, expect=0)
+        run(mill, b, *RIGID, "--stop-after-steps", "130", expect=130)
+        run(mill, b, *RIGID, "--resume", expect=0)
+        compare(a, b, scenario)
+        return
     a = reference(mill, work)
     if scenario == "reference":
         print("ok (reference): uninterrupted run in", a)
