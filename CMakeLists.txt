@@ -11,6 +11,10 @@ option(CDBCM_BUILD_BENCHMARKS "Build the cdbcm_bench Google Benchmark binary" ${
 option(CDBCM_BUILD_EXAMPLES "Build the example programs and tools" ${PROJECT_IS_TOP_LEVEL})
 option(CDBCM_BUILD_APPS "Build the command-line programs (cdbcm-fc2d, cdbcm-mill)" ${PROJECT_IS_TOP_LEVEL})
 option(CDBCM_INSTALL "Generate the install and package-config rules" ${PROJECT_IS_TOP_LEVEL})
+# The compile-time checks of the public API that do not depend on the flags: a translation unit
+# per public header, the two-unit ODR program and the compile-fail tests. CI's extra builds
+# (-march=native, sanitizers) turn them off; they would repeat the Release build's (scripts/test.sh).
+option(CDBCM_BUILD_API_CHECKS "Build the self-contained-header, ODR and compile-fail checks with the tests" ON)
 option(CDBCM_SANITIZE "Build tests/examples with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(CDBCM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors in cdbcm's own targets" OFF)
 

@@ -1,6 +1,35 @@
 find_package(doctest REQUIRED)
 include(doctest)
 
+# doctest's main() and runner, compiled once and linked into every test binary (compiled per
+# binary it cost 12 s of CPU each in Release and 50 s under the sanitizers).
+add_library(cdbcm_test_main OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/doctest_main.cpp)
+target_link_libraries(cdbcm_test_main PRIVATE cdbcm_dev doctest::doctest)
+
+# Precompiled header of the test binaries: doctest and the umbrella header (which includes Eigen,
+# Boost.Geometry and the standard headers the library uses). Parsing them, and instantiating the
+# templates of cdbcm's inline functions, takes 10-20 s of CPU per test file; the header is built
+# once, by an empty unit of its own so that no test binary waits for another, and reused by every
+# binary of the same flags (docs/performance.md, "CI build time"). It can hide a missing include
+# in a test file, not in a public header: those are checked one by one, without it
+# (cdbcm_self_contained_headers below). -DCDBCM_TEST_PCH=OFF turns it off.
+option(CDBCM_TEST_PCH "Build the test binaries with a precompiled header" ON)
+set(cdbcm_test_pch_headers <doctest/doctest.h> "${PROJECT_SOURCE_DIR}/include/cdbcm/cdbcm.hpp")
+# What every test unit is compiled with (the precompiled header must see the same).
+function(cdbcm_test_flags target)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(${target} PRIVATE cdbcm_dev doctest::doctest)
+  target_compile_definitions(${target} PRIVATE
+    CDBCM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    CDBCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+if(CDBCM_TEST_PCH)
+  file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/test_pch/empty.cpp" CONTENT "// precompiled header owner\n")
+  add_library(cdbcm_test_pch OBJECT "${CMAKE_CURRENT_BINARY_DIR}/test_pch/empty.cpp")
+  cdbcm_test_flags(cdbcm_test_pch)
+  target_precompile_headers(cdbcm_test_pch PRIVATE ${cdbcm_test_pch_headers})
+endif()
+
 # One test binary per module folder (tests/<module>/*.test.cpp mirrors include/cdbcm/<module>/),
 # every doctest case registered with CTest on its own.
 file(GLOB CDBCM_TEST_MODULES LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
@@ -15,12 +44,17 @@ foreach(module IN LISTS CDBCM_TEST_MODULES)
     continue()
   endif()
   set(target cdbcm_test_${module})
-  add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/support/doctest_main.cpp ${sources})
-  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(${target} PRIVATE cdbcm_dev doctest::doctest)
-  target_compile_definitions(${target} PRIVATE
-    CDBCM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
-    CDBCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_executable(${target} ${sources})
+  cdbcm_test_flags(${target})
+  target_link_libraries(${target} PRIVATE cdbcm_test_main)
+  # The solver binary compiles with OpenMP (other flags): it gets a precompiled header of its own.
+  # The mill program's tests (one file, more include directories) take none: building one would
+  # cost more than it saves.
+  if(CDBCM_TEST_PCH AND module STREQUAL "solver")
+    target_precompile_headers(${target} PRIVATE ${cdbcm_test_pch_headers})
+  elseif(CDBCM_TEST_PCH AND NOT module STREQUAL "mill_app")
+    target_precompile_headers(${target} REUSE_FROM cdbcm_test_pch)
+  endif()
   doctest_discover_tests(${target} TEST_PREFIX "${module}/" PROPERTIES LABELS ${module})
 endforeach()
 
@@ -227,7 +261,7 @@ set_tests_properties(static/umbrella_includes_every_public_header PROPERTIES LAB
 # (twice, so that a missing include guard fails too). Part of the default build, so a header
 # that needs an include it does not have breaks `cmake --build`. A compile-only check: the
 # sanitizer build, which runs code, leaves it out (it would only repeat it, slowly).
-if(NOT CDBCM_SANITIZE)
+if(CDBCM_BUILD_API_CHECKS AND NOT CDBCM_SANITIZE)
 file(GLOB_RECURSE cdbcm_ct_public_headers CONFIGURE_DEPENDS RELATIVE "${cdbcm_ct_include_dir}"
      "${cdbcm_ct_include_dir}/cdbcm/*.hpp")
 list(FILTER cdbcm_ct_public_headers EXCLUDE REGEX "/detail/")
@@ -246,6 +280,8 @@ add_library(cdbcm_self_contained_headers OBJECT ${cdbcm_ct_header_sources})
 target_link_libraries(cdbcm_self_contained_headers PRIVATE cdbcm_dev)
 endif()
 
+# ODR and compile-fail checks: in the builds that keep CDBCM_BUILD_API_CHECKS (the default).
+if(CDBCM_BUILD_API_CHECKS)
 # ODR: two translation units including the umbrella header, linked into one program.
 add_executable(cdbcm_test_odr "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_a.cpp"
                "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_b.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_main.cpp")
@@ -297,6 +333,7 @@ add_test(NAME compile_fail/config_ok
                  -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/config_ok.cpp -DSHOULD_COMPILE=ON
                  -P "${cdbcm_ct_driver}")
 set_tests_properties(compile_fail/config_ok PROPERTIES LABELS compile_fail)
+endif()
 # ---- end of compile-time guarantees block ----------------------------------------------------
 
 # tools/mill_sweep.py: two tiny cases run as parallel processes, and a Slurm script generated.
