@@ -6,30 +6,6 @@ include(doctest)
 add_library(cdbcm_test_main OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/doctest_main.cpp)
 target_link_libraries(cdbcm_test_main PRIVATE cdbcm_dev doctest::doctest)
 
-# Precompiled header of the test binaries: doctest and the umbrella header (which includes Eigen,
-# Boost.Geometry and the standard headers the library uses). Parsing them, and instantiating the
-# templates of cdbcm's inline functions, takes 10-20 s of CPU per test file; the header is built
-# once, by an empty unit of its own so that no test binary waits for another, and reused by every
-# binary of the same flags (docs/performance.md, "CI build time"). It can hide a missing include
-# in a test file, not in a public header: those are checked one by one, without it
-# (cdbcm_self_contained_headers below). -DCDBCM_TEST_PCH=OFF turns it off.
-option(CDBCM_TEST_PCH "Build the test binaries with a precompiled header" ON)
-set(cdbcm_test_pch_headers <doctest/doctest.h> "${PROJECT_SOURCE_DIR}/include/cdbcm/cdbcm.hpp")
-# What every test unit is compiled with (the precompiled header must see the same).
-function(cdbcm_test_flags target)
-  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(${target} PRIVATE cdbcm_dev doctest::doctest)
-  target_compile_definitions(${target} PRIVATE
-    CDBCM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
-    CDBCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endfunction()
-if(CDBCM_TEST_PCH)
-  file(CONFIGURE OUTPUT "${CMAKE_CURRENT_BINARY_DIR}/test_pch/empty.cpp" CONTENT "// precompiled header owner\n")
-  add_library(cdbcm_test_pch OBJECT "${CMAKE_CURRENT_BINARY_DIR}/test_pch/empty.cpp")
-  cdbcm_test_flags(cdbcm_test_pch)
-  target_precompile_headers(cdbcm_test_pch PRIVATE ${cdbcm_test_pch_headers})
-endif()
-
 # One test binary per module folder (tests/<module>/*.test.cpp mirrors include/cdbcm/<module>/),
 # every doctest case registered with CTest on its own.
 file(GLOB CDBCM_TEST_MODULES LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
@@ -45,16 +21,11 @@ foreach(module IN LISTS CDBCM_TEST_MODULES)
   endif()
   set(target cdbcm_test_${module})
   add_executable(${target} ${sources})
-  cdbcm_test_flags(${target})
-  target_link_libraries(${target} PRIVATE cdbcm_test_main)
-  # The solver binary compiles with OpenMP (other flags): it gets a precompiled header of its own.
-  # The mill program's tests (one file, more include directories) take none: building one would
-  # cost more than it saves.
-  if(CDBCM_TEST_PCH AND module STREQUAL "solver")
-    target_precompile_headers(${target} PRIVATE ${cdbcm_test_pch_headers})
-  elseif(CDBCM_TEST_PCH AND NOT module STREQUAL "mill_app")
-    target_precompile_headers(${target} REUSE_FROM cdbcm_test_pch)
-  endif()
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_link_libraries(${target} PRIVATE cdbcm_test_main cdbcm_dev doctest::doctest)
+  target_compile_definitions(${target} PRIVATE
+    CDBCM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    CDBCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   doctest_discover_tests(${target} TEST_PREFIX "${module}/" PROPERTIES LABELS ${module})
 endforeach()
 
