@@ -16,6 +16,12 @@ foreach(module IN LISTS CDBCM_TEST_MODULES)
     continue()
   endif()
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.test.cpp")
+  # The build-independence scenes compare builds of the Release kind; scripts/test.sh runs them in
+  # the three Release-kind builds, not under the sanitizers, which need not compile them either
+  # (105 s of CPU at -O1 -g1 with ASan + UBSan).
+  if(CDBCM_SANITIZE)
+    list(FILTER sources EXCLUDE REGEX "/physics/build_independence\\.test\\.cpp$")
+  endif()
   if(NOT sources)
     continue()
   endif()
