@@ -1,6 +1,11 @@
 find_package(doctest REQUIRED)
 include(doctest)
 
+# doctest's main() and runner, compiled once and linked into every test binary (compiled per
+# binary it cost 12 s of CPU each in Release and 50 s under the sanitizers).
+add_library(cdbcm_test_main OBJECT ${CMAKE_CURRENT_SOURCE_DIR}/support/doctest_main.cpp)
+target_link_libraries(cdbcm_test_main PRIVATE cdbcm_dev doctest::doctest)
+
 # One test binary per module folder (tests/<module>/*.test.cpp mirrors include/cdbcm/<module>/),
 # every doctest case registered with CTest on its own.
 file(GLOB CDBCM_TEST_MODULES LIST_DIRECTORIES true RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/*")
@@ -11,13 +16,19 @@ foreach(module IN LISTS CDBCM_TEST_MODULES)
     continue()
   endif()
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.test.cpp")
+  # The build-independence scenes compare builds of the Release kind; scripts/test.sh runs them in
+  # the three Release-kind builds, not under the sanitizers, which need not compile them either
+  # (105 s of CPU at -O1 -g1 with ASan + UBSan).
+  if(CDBCM_SANITIZE)
+    list(FILTER sources EXCLUDE REGEX "/physics/build_independence\\.test\\.cpp$")
+  endif()
   if(NOT sources)
     continue()
   endif()
   set(target cdbcm_test_${module})
-  add_executable(${target} ${CMAKE_CURRENT_SOURCE_DIR}/support/doctest_main.cpp ${sources})
+  add_executable(${target} ${sources})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  target_link_libraries(${target} PRIVATE cdbcm_dev doctest::doctest)
+  target_link_libraries(${target} PRIVATE cdbcm_test_main cdbcm_dev doctest::doctest)
   target_compile_definitions(${target} PRIVATE
     CDBCM_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     CDBCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -227,7 +238,7 @@ set_tests_properties(static/umbrella_includes_every_public_header PROPERTIES LAB
 # (twice, so that a missing include guard fails too). Part of the default build, so a header
 # that needs an include it does not have breaks `cmake --build`. A compile-only check: the
 # sanitizer build, which runs code, leaves it out (it would only repeat it, slowly).
-if(NOT CDBCM_SANITIZE)
+if(CDBCM_BUILD_API_CHECKS AND NOT CDBCM_SANITIZE)
 file(GLOB_RECURSE cdbcm_ct_public_headers CONFIGURE_DEPENDS RELATIVE "${cdbcm_ct_include_dir}"
      "${cdbcm_ct_include_dir}/cdbcm/*.hpp")
 list(FILTER cdbcm_ct_public_headers EXCLUDE REGEX "/detail/")
@@ -246,6 +257,8 @@ add_library(cdbcm_self_contained_headers OBJECT ${cdbcm_ct_header_sources})
 target_link_libraries(cdbcm_self_contained_headers PRIVATE cdbcm_dev)
 endif()
 
+# ODR and compile-fail checks: in the builds that keep CDBCM_BUILD_API_CHECKS (the default).
+if(CDBCM_BUILD_API_CHECKS)
 # ODR: two translation units including the umbrella header, linked into one program.
 add_executable(cdbcm_test_odr "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_a.cpp"
                "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_b.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_main.cpp")
@@ -297,6 +310,7 @@ add_test(NAME compile_fail/config_ok
                  -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile_fail/config_ok.cpp -DSHOULD_COMPILE=ON
                  -P "${cdbcm_ct_driver}")
 set_tests_properties(compile_fail/config_ok PROPERTIES LABELS compile_fail)
+endif()
 # ---- end of compile-time guarantees block ----------------------------------------------------
 
 # tools/mill_sweep.py: two tiny cases run as parallel processes, and a Slurm script generated.
