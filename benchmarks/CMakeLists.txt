@@ -29,3 +29,8 @@ if(CDBCM_WITH_BOX2D AND box2d_FOUND)
   target_link_libraries(cdbcm_bench PRIVATE box2d::box2d)
   target_compile_definitions(cdbcm_bench PRIVATE CDBCM_HAVE_BOX2D=1)
 endif()
+
+# Whole mill steps timed by stage (docs/performance.md, "Rigid fragments"): not a Google Benchmark
+# case, since one step of the full-scale sample takes seconds and the sample minutes to build.
+add_executable(cdbcm_mill_steps ${CMAKE_CURRENT_SOURCE_DIR}/mill_steps.cpp)
+target_link_libraries(cdbcm_mill_steps PRIVATE cdbcm_dev)
