@@ -96,7 +96,8 @@ struct glued_bond {
 
 /// One bonded point as the material points of its two cells (each in its cell's frame).
 struct glue_point {
-  body::body_index a = 0, b = 0;  ///< candidate and antagonist cells
+  body::body_index a = 0;         ///< candidate cell
+  body::body_index b = 0;         ///< antagonist cell
   geometry::vec2 local_a{0, 0};   ///< the point in a's frame (m)
   geometry::vec2 local_b{0, 0};   ///< the point in b's frame (m)
   geometry::vec2 normal_b{0, 1};  ///< interface normal in b's frame, towards a
