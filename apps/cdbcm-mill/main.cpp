@@ -381,8 +381,9 @@ int main(int argc, char** argv) {
                 "fragments,"
                 "broken_bonds,broken_points,mean_damage,kinetic_energy";
       for (const char* n : class_names) series << ",dissipated_" << n;
-      series << ",drum_work,iterations_mean,iterations_max,unconverged_steps,residual,contacts,locked_fragments,"
-                "unlocks\n";
+      series
+          << ",drum_work,iterations_mean,iterations_max,unconverged_steps,residual,contacts,locked_fragments,"
+             "unlocks\n";
       events_csv << "time,revolution,x_drum,y_drum,parent,cell_i,cell_j,mode\n";
     }
 
@@ -457,8 +458,8 @@ int main(int argc, char** argv) {
       series << ',' << number(drum_work) << ','
              << number(steps_in_sample ? double(iterations_sum) / double(steps_in_sample) : 0.0) << ','
              << iterations_max << ',' << unconverged << ',' << number(residual) << ','
-             << (last ? last->contacts : 0u) << ',' << (last ? last->fragments.locked : 0u) << ',' << st.unlocks
-             << '\n';
+             << (last ? last->contacts : 0u) << ',' << (last ? last->fragments.locked : 0u) << ','
+             << st.unlocks << '\n';
       series.flush();
       iterations_sum = 0;
       steps_in_sample = 0;

@@ -86,9 +86,10 @@ std::optional<int> parse(int argc, char** argv, options& o) {
       ->type_name("N")
       ->check(CLI::Range(1, 1000000000));
   std::string fragments = "cells";
-  app.add_option("--fragments", fragments,
-                 "cells: every cell swept (the reference); rigid: an intact fragment solved as one rigid body, "
-                 "its bonds checked exactly (docs/theory.md)")
+  app.add_option(
+         "--fragments", fragments,
+         "cells: every cell swept (the reference); rigid: an intact fragment solved as one rigid body, "
+         "its bonds checked exactly (docs/theory.md)")
       ->type_name("MODE")
       ->check(CLI::IsMember({"cells", "rigid"}));
   cli::add_seed(app, s.seed)->description("tessellation seed (the first one with --seeds)");
@@ -101,7 +102,8 @@ std::optional<int> parse(int argc, char** argv, options& o) {
   s.envelope = envelope == "shifted_cone" ? cdbcm::laws::cohesive_envelope::shifted_cone
                : envelope == "box"        ? cdbcm::laws::cohesive_envelope::box
                                           : cdbcm::laws::cohesive_envelope::mohr_coulomb;
-  s.fragments = fragments == "rigid" ? cdbcm::solver::fragment_mode::rigid : cdbcm::solver::fragment_mode::cells;
+  s.fragments =
+      fragments == "rigid" ? cdbcm::solver::fragment_mode::rigid : cdbcm::solver::fragment_mode::cells;
   if (o.output_dir.empty()) bad_option("--output-dir", "must not be empty");
   if (s.d_cell >= s.diameter)
     bad_option("--d-cell", "must be smaller than --diameter (" + cdbcm::detail::format_value(s.diameter) +

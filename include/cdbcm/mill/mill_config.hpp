@@ -154,8 +154,8 @@ struct mill_config {
 };
 
 /// Calls visit(group, key, member) for every parameter, in file order. group is "" for the
-/// top-level seed. member is a double, int, std::uint64_t or std::string lvalue (const if c is const). This is
-/// the one list of keys: readers, writers and documentation tests walk it.
+/// top-level seed. member is a double, int, std::uint64_t or std::string lvalue (const if c is const). This
+/// is the one list of keys: readers, writers and documentation tests walk it.
 template <class Config, class Visitor>
 requires std::same_as<std::remove_const_t<Config>, mill_config>
 void for_each_field(Config& c, Visitor&& visit) {
@@ -381,7 +381,8 @@ inline void mill_config::validate() const {
   check_non_negative("numerics.alert_distance", numerics.alert_distance, "m");
   check_non_negative("numerics.verlet_skin", numerics.verlet_skin, "m");
   if (numerics.fragments != "cells" && numerics.fragments != "rigid")
-    throw input_error("numerics.fragments", "must be \"cells\" or \"rigid\", got \"" + numerics.fragments + "\"");
+    throw input_error("numerics.fragments",
+                      "must be \"cells\" or \"rigid\", got \"" + numerics.fragments + "\"");
 
   detail::check_int("output.samples", output.samples, 1, 1000000000);
   check_non_negative("output.vtk_interval", output.vtk_interval, "s");

@@ -91,7 +91,8 @@ inline simulation_parameters run_parameters(const mill_config& c) {
   p.seed = derive_seed(c.seed, 3);
   p.solver.tolerance = c.numerics.tolerance;
   p.solver.max_iterations = c.numerics.max_iterations;
-  p.fragments.mode = c.numerics.fragments == "rigid" ? solver::fragment_mode::rigid : solver::fragment_mode::cells;
+  p.fragments.mode =
+      c.numerics.fragments == "rigid" ? solver::fragment_mode::rigid : solver::fragment_mode::cells;
   return p;
 }
 
