@@ -669,10 +669,7 @@ class simulation {
       c.rnj = geometry::cross(rj, n);
       const auto& bi = vel[c.i];
       const auto& bj = vel[c.j];
-      c.w_tt = bi.inv_mass + bj.inv_mass + c.rti * c.rti * bi.inv_inertia + c.rtj * c.rtj * bj.inv_inertia;
-      c.w_nn = bi.inv_mass + bj.inv_mass + c.rni * c.rni * bi.inv_inertia + c.rnj * c.rnj * bj.inv_inertia;
-      c.w_tn = c.rti * c.rni * bi.inv_inertia + c.rtj * c.rnj * bj.inv_inertia;
-      c.w_tt = std::max(c.w_tt, 1e-6 * c.w_nn);  // keeps the block invertible for a point on the axis
+      solver::set_delassus_block(c, bi, bj);
       if (bodies_.is_dynamic(c.i)) min_mass = std::min(min_mass, bodies_.mass(c.i));
 
       // Constant-velocity walls: the material velocity is the same at both ends of the step.

@@ -49,13 +49,7 @@ pair_scene make_pair(const vec2& force, double h, double width = side, double he
   return s;
 }
 
-double bond_normal_force(const simulation<bcm_config>& sim, int end) {
-  int seen = 0;
-  for (std::size_t k = 0; k < sim.contacts().size(); ++k)
-    if (sim.contact_infos()[k].source == contact_source::bond && seen++ == end)
-      return sim.contacts()[k].r_n / sim.parameters().time_step;
-  return std::nan("");
-}
+using testing::bond_normal_force;
 }  // namespace
 
 TEST_SUITE("physics/bonded_cells") {

@@ -114,14 +114,7 @@ pair_scene make_pair(solver::fragment_mode mode, const vec2& force, double h, do
   return s;
 }
 
-// Normal force (N/m) of point `end` of bond 0 (A on B).
-double bond_normal_force(const bcm_sim& sim, int end) {
-  int seen = 0;
-  for (std::size_t k = 0; k < sim.contacts().size(); ++k)
-    if (sim.contact_infos()[k].source == contact_source::bond && seen++ == end)
-      return sim.contacts()[k].r_n / sim.parameters().time_step;
-  return std::nan("");
-}
+using testing::bond_normal_force;  // of point `end` of bond 0 (A on B)
 }  // namespace
 
 TEST_SUITE("solver/rigid_fragments") {

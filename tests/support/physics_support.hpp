@@ -44,4 +44,15 @@ double impulse_on(const Sim& sim, body::body_index a, body::body_index b, const 
   return sum;
 }
 
+/// Normal force (N/m, < 0 in tension) of bonded point number `end` among the last step's bond
+/// points, in contacts() order (0 and 1 are the two points of the first live bond); NaN if none.
+template <class Sim>
+double bond_normal_force(const Sim& sim, int end) {
+  int seen = 0;
+  for (std::size_t k = 0; k < sim.contacts().size(); ++k)
+    if (sim.contact_infos()[k].source == contact_source::bond && seen++ == end)
+      return sim.contacts()[k].r_n / sim.parameters().time_step;
+  return std::nan("");
+}
+
 }  // namespace cdbcm::testing

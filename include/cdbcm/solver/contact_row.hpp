@@ -11,6 +11,7 @@
 // Walls use the ground body slot (zero velocity and inverse mass) and carry their material
 // velocity in wall_t, wall_n.
 
+#include <algorithm>
 #include <cstdint>
 
 #include "cdbcm/body/body_store.hpp"
@@ -45,6 +46,16 @@ inline laws::velocity2 relative_velocity(const contact_row& c, const body::body_
   const double dvx = bi.vx - bj.vx, dvy = bi.vy - bj.vy;
   return {-c.ny * dvx + c.nx * dvy + bi.omega * c.rti - bj.omega * c.rtj - c.wall_t,
           c.nx * dvx + c.ny * dvy + bi.omega * c.rni - bj.omega * c.rnj - c.wall_n};
+}
+
+/// Sets the diagonal Delassus block W of the point from its lever arms and the two bodies' inverse
+/// masses and inertias (file comment). W_tt is kept at least 1e-6 W_nn, which keeps the block
+/// invertible for a point on the axis.
+inline void set_delassus_block(contact_row& c, const body::body_velocity& bi, const body::body_velocity& bj) {
+  c.w_tt = bi.inv_mass + bj.inv_mass + c.rti * c.rti * bi.inv_inertia + c.rtj * c.rtj * bj.inv_inertia;
+  c.w_nn = bi.inv_mass + bj.inv_mass + c.rni * c.rni * bi.inv_inertia + c.rnj * c.rnj * bj.inv_inertia;
+  c.w_tn = c.rti * c.rni * bi.inv_inertia + c.rtj * c.rnj * bj.inv_inertia;
+  c.w_tt = std::max(c.w_tt, 1e-6 * c.w_nn);
 }
 
 /// Adds the impulse increment (d_t, d_n) to body i and its opposite to body j.

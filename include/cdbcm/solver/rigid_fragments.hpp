@@ -618,12 +618,7 @@ class rigid_fragments {
         c.rtj = geometry::cross(r, t);
         c.rnj = geometry::cross(r, n);
       }
-      const auto& bi = reduced_velocities_[c.i];
-      const auto& bj = reduced_velocities_[c.j];
-      c.w_tt = bi.inv_mass + bj.inv_mass + c.rti * c.rti * bi.inv_inertia + c.rtj * c.rtj * bj.inv_inertia;
-      c.w_nn = bi.inv_mass + bj.inv_mass + c.rni * c.rni * bi.inv_inertia + c.rnj * c.rnj * bj.inv_inertia;
-      c.w_tn = c.rti * c.rni * bi.inv_inertia + c.rtj * c.rnj * bj.inv_inertia;
-      c.w_tt = std::max(c.w_tt, 1e-6 * c.w_nn);
+      set_delassus_block(c, reduced_velocities_[c.i], reduced_velocities_[c.j]);
     }
     reduced_active_.resize(reduced_rows_.size());
     for (std::size_t k = 0; k < reduced_active_.size(); ++k)
