@@ -16,12 +16,6 @@ foreach(module IN LISTS CDBCM_TEST_MODULES)
     continue()
   endif()
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.test.cpp")
-  # The build-independence scenes compare builds of the Release kind; scripts/test.sh runs them in
-  # the three Release-kind builds, not under the sanitizers, which need not compile them either
-  # (105 s of CPU at -O1 -g1 with ASan + UBSan).
-  if(CDBCM_SANITIZE)
-    list(FILTER sources EXCLUDE REGEX "/physics/build_independence\\.test\\.cpp$")
-  endif()
   if(NOT sources)
     continue()
   endif()
@@ -242,6 +236,25 @@ if(CDBCM_BUILD_API_CHECKS AND NOT CDBCM_SANITIZE)
 file(GLOB_RECURSE cdbcm_ct_public_headers CONFIGURE_DEPENDS RELATIVE "${cdbcm_ct_include_dir}"
      "${cdbcm_ct_include_dir}/cdbcm/*.hpp")
 list(FILTER cdbcm_ct_public_headers EXCLUDE REGEX "/detail/")
+# Umbrella headers (cdbcm/cdbcm.hpp and the module headers cdbcm/<module>.hpp) hold nothing but
+# includes of headers checked here, so they are self-contained by construction, and the ODR units
+# and tests/static/concepts.test.cpp compile cdbcm/cdbcm.hpp, which includes every module header.
+# Compiling each alone cost about 175 s of CPU per build (cdbcm.hpp alone about 30 s): left out.
+set(cdbcm_ct_umbrellas "")
+foreach(cdbcm_ct_header IN LISTS cdbcm_ct_public_headers)
+  file(STRINGS "${cdbcm_ct_include_dir}/${cdbcm_ct_header}" cdbcm_ct_lines)
+  set(cdbcm_ct_code "")
+  foreach(cdbcm_ct_line IN LISTS cdbcm_ct_lines)
+    if(NOT cdbcm_ct_line MATCHES "^[ \t]*(#include |#pragma once|//|$)")
+      set(cdbcm_ct_code "${cdbcm_ct_line}")
+      break()
+    endif()
+  endforeach()
+  if(cdbcm_ct_code STREQUAL "")
+    list(APPEND cdbcm_ct_umbrellas "${cdbcm_ct_header}")
+  endif()
+endforeach()
+list(REMOVE_ITEM cdbcm_ct_public_headers ${cdbcm_ct_umbrellas})
 # Headers known not to be self-contained would be listed here, each with the reason; none are.
 set(cdbcm_ct_not_self_contained "")
 list(REMOVE_ITEM cdbcm_ct_public_headers ${cdbcm_ct_not_self_contained})
@@ -257,14 +270,20 @@ add_library(cdbcm_self_contained_headers OBJECT ${cdbcm_ct_header_sources})
 target_link_libraries(cdbcm_self_contained_headers PRIVATE cdbcm_dev)
 endif()
 
-# ODR and compile-fail checks: in the builds that keep CDBCM_BUILD_API_CHECKS (the default).
-if(CDBCM_BUILD_API_CHECKS)
-# ODR: two translation units including the umbrella header, linked into one program.
+# ODR: two translation units including the umbrella header, linked into one program. A link-time
+# check of the headers, like the self-contained one: the sanitizer build leaves it out too (two
+# units that instantiate the whole library, about 120 s of CPU in Release, for no new check).
+if(CDBCM_BUILD_API_CHECKS AND NOT CDBCM_SANITIZE)
 add_executable(cdbcm_test_odr "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_a.cpp"
                "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_b.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/odr/odr_main.cpp")
 target_link_libraries(cdbcm_test_odr PRIVATE cdbcm_dev)
 add_test(NAME odr/two_translation_units COMMAND cdbcm_test_odr)
 set_tests_properties(odr/two_translation_units PROPERTIES LABELS odr)
+endif()
+
+# Compile-fail checks: in the builds that keep CDBCM_BUILD_API_CHECKS (the default), the sanitizer
+# build included: CI compiles that one with Clang, whose diagnostics are its own.
+if(CDBCM_BUILD_API_CHECKS)
 
 # Compile-fail: each file must be rejected with a diagnostic naming the unmet requirement. The
 # command line comes from the targets' include directories, so a fresh machine needs nothing
