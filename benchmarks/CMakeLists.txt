@@ -34,3 +34,14 @@ endif()
 # case, since one step of the full-scale sample takes seconds and the sample minutes to build.
 add_executable(cdbcm_mill_steps ${CMAKE_CURRENT_SOURCE_DIR}/mill_steps.cpp)
 target_link_libraries(cdbcm_mill_steps PRIVATE cdbcm_dev)
+
+# Smoke run in the test suite: every registered case runs once (at least 1 ms of timing), except
+# the whole-scene studies with fixed iteration counts (the parallel-sweep comparison, the 1e5-cell
+# scaling step, bonded versus welded cells), minutes each, run as docs/performance.md says. About
+# 110 s on one core, most of it building the packings: a high COST makes CTest start it first, so
+# that it runs beside the other tests instead of after them on an otherwise idle core.
+if(CDBCM_BUILD_TESTS)
+  add_test(NAME benchmarks/smoke_run
+           COMMAND cdbcm_bench --benchmark_min_time=0.001 "--benchmark_filter=-parallel_sweep|scaling/7000|compare_cells")
+  set_tests_properties(benchmarks/smoke_run PROPERTIES LABELS benchmarks COST 1000 TIMEOUT 900)
+endif()

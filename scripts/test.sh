@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs dependencies, builds cdbcm in Release and runs the whole test suite, then
-# smoke-runs the benchmark binary, builds and runs the suite again with GCC -march=native
-# -ffp-contract=fast, and last with Clang under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Installs dependencies, builds cdbcm in Release and runs the whole test suite (a smoke run of the
+# benchmark binary included: benchmarks/CMakeLists.txt), then builds and runs the suite again with
+# GCC -march=native -ffp-contract=fast, and last with Clang under AddressSanitizer +
+# UndefinedBehaviorSanitizer.
 # Exits non-zero on the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,15 +16,6 @@ cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCDBCM_WARNINGS_AS_ERROR
 cmake --build build/release -j "$jobs"
 echo "== Release tests"
 ctest --test-dir build/release -j "$jobs" --output-on-failure --timeout 900
-
-echo "== Benchmark smoke run"
-# Every case runs once, except the whole-scene studies with fixed iteration counts (the
-# parallel-sweep comparison, the 1e5-cell scaling step, bonded versus welded cells): minutes
-# each, they are run as docs/performance.md says, not in CI.
-heavy='parallel_sweep|scaling/7000|compare_cells'
-build/release/benchmarks/cdbcm_bench --benchmark_min_time=0.001 --benchmark_filter="-$heavy" >/dev/null
-echo "cdbcm_bench: every registered case ran but the $(build/release/benchmarks/cdbcm_bench \
-  --benchmark_list_tests --benchmark_filter="$heavy" | wc -l) whole-scene studies ($heavy)"
 echo "== Release: $(( $(date +%s) - start )) s"
 
 # The physics must not depend on the compiler or its flags (docs/decisions.md): the whole suite

@@ -40,7 +40,15 @@ struct fragment_point {
 /// A^T (A A^T)^+ B: the Gram matrix of a fragment of n cells is 3n x 3n while A is 3n x 2p with
 /// p about 4.5 n points, and A itself is stored by columns of 3 + 3 entries, so a step reads about
 /// a third of what a dense A^+ would take (memory, not arithmetic, bounds this at full scale).
-class fragment_balance {
+///
+/// `Matrix` is the dense matrix type of A and of the Gram pseudo-inverse (Eigen, double by
+/// default). Being a template, the class compiles its decomposition only where a fragment is
+/// built: as a plain class it cost every translation unit that includes simulation.hpp about 6 s
+/// of compile time (Eigen's complete orthogonal decomposition), used or not.
+template <class Matrix = Eigen::MatrixXd>
+class basic_fragment_balance {
+  using vector = Eigen::Matrix<typename Matrix::Scalar, Eigen::Dynamic, 1>;
+
  public:
   /// Builds A from the cells' centroids (fragment frame, m) and the internal points, and
   /// factorises its Gram matrix. `length` (m, > 0) scales the torque rows.
@@ -59,7 +67,7 @@ class fragment_balance {
           {t.x(), t.y(), geometry::cross(ra, t) * inv_length_, geometry::cross(rb, t) * inv_length_},
           {n.x(), n.y(), geometry::cross(ra, n) * inv_length_, geometry::cross(rb, n) * inv_length_}};
     }
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(rows, static_cast<Eigen::Index>(2 * points.size()));
+    Matrix a = Matrix::Zero(rows, static_cast<Eigen::Index>(2 * points.size()));
     for (std::size_t k = 0; k < points.size(); ++k)
       for (int e = 0; e < 2; ++e) {
         const auto col = static_cast<Eigen::Index>(2 * k + e);
@@ -73,8 +81,8 @@ class fragment_balance {
         a(ib + 1, col) -= c[1];
         a(ib + 2, col) -= c[3];
       }
-    const Eigen::MatrixXd gram = a * a.transpose();
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(gram);
+    const Matrix gram = a * a.transpose();
+    Eigen::CompleteOrthogonalDecomposition<Matrix> cod(gram);
     // Eigenvalues below 1e-12 of the largest are the 3 rigid modes or rounding (A's singular
     // values squared: the coefficients are unit vectors and lengths of one scale).
     cod.setThreshold(1e-12);
@@ -101,7 +109,7 @@ class fragment_balance {
 
   /// |A R - B| / |B| of impulses R for right-hand side B (both as in solve()): how well R balances.
   double relative_residual(std::span<const double> rhs, std::span<const double> impulses) const {
-    Eigen::VectorXd r(static_cast<Eigen::Index>(rhs.size()));
+    vector r(static_cast<Eigen::Index>(rhs.size()));
     for (std::size_t k = 0; k < rhs.size(); ++k)
       r[static_cast<Eigen::Index>(k)] = -((k % 3 == 2) ? rhs[k] * inv_length_ : rhs[k]);
     const double scale = r.norm();
@@ -129,10 +137,13 @@ class fragment_balance {
     std::array<double, 4> t{}, n{};
   };
   std::vector<column> columns_;
-  Eigen::MatrixXd gram_pinv_;
-  mutable Eigen::VectorXd scaled_, y_;
+  Matrix gram_pinv_;
+  mutable vector scaled_, y_;
   double inv_length_ = 1;
   std::uint32_t rank_ = 0;
 };
+
+/// The balance of the library's fragments: Eigen's dynamic double matrices.
+using fragment_balance = basic_fragment_balance<>;
 
 }  // namespace cdbcm::solver
