@@ -42,6 +42,8 @@ cmake -S . -B build/clang-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FL
 # those idle moments (docs/performance.md, "CI build time"). Their output goes to a log, printed if
 # they fail.
 # Each in a session of its own (setsid), so that a failure elsewhere stops it with its compilers.
+# A new session is also a new scheduling group of the kernel (autogroup), among which CPU time is
+# shared evenly whatever the processes' nice values: the group's own nice is set as well.
 background_pids=()
 stop_background_builds() {
   for pid in "${background_pids[@]}"; do kill -- "-$pid" 2>/dev/null || true; done
@@ -49,7 +51,8 @@ stop_background_builds() {
 trap stop_background_builds EXIT
 trap 'exit 130' INT TERM
 background_build() {  # name nice-level
-  setsid nice -n "$2" cmake --build "build/$1" -j "$jobs" >"build/$1.build.log" 2>&1 &
+  setsid bash -c 'echo "$1" >/proc/self/autogroup 2>/dev/null || true; exec nice -n "$1" cmake --build "build/$2" -j "$3"' \
+    background "$2" "$1" "$jobs" >"build/$1.build.log" 2>&1 &
   background_pids+=("$!")
 }
 finish_background_build() {  # name pid
