@@ -38,8 +38,8 @@ target_link_libraries(cdbcm_mill_steps PRIVATE cdbcm_dev)
 # Smoke run in the test suite: every registered case runs once (at least 1 ms of timing), except
 # the whole-scene studies with fixed iteration counts (the parallel-sweep comparison, the 1e5-cell
 # scaling step, bonded versus welded cells), minutes each, run as docs/performance.md says. About
-# 110 s on one core, most of it building the packings: a high COST makes CTest start it first, so
-# that it runs beside the other tests instead of after them on an otherwise idle core.
+# 110 s on one core, most of it building the packings: a high COST makes CTest start it among the
+# first (after the fixtures' setups), so that it runs beside the other tests, not after them.
 if(CDBCM_BUILD_TESTS)
   add_test(NAME benchmarks/smoke_run
            COMMAND cdbcm_bench --benchmark_min_time=0.001 "--benchmark_filter=-parallel_sweep|scaling/7000|compare_cells")

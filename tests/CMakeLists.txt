@@ -231,7 +231,8 @@ set_tests_properties(static/umbrella_includes_every_public_header PROPERTIES LAB
 # Self-contained headers: one translation unit per public header, including only that header
 # (twice, so that a missing include guard fails too). Part of the default build, so a header
 # that needs an include it does not have breaks `cmake --build`. A compile-only check: the
-# sanitizer build, which runs code, leaves it out (it would only repeat it, slowly).
+# sanitizer build, which runs code, leaves it out (the headers' includes resolve against the same
+# libstdc++ under GCC and Clang, so it would only repeat it, slowly).
 if(CDBCM_BUILD_API_CHECKS AND NOT CDBCM_SANITIZE)
 file(GLOB_RECURSE cdbcm_ct_public_headers CONFIGURE_DEPENDS RELATIVE "${cdbcm_ct_include_dir}"
      "${cdbcm_ct_include_dir}/cdbcm/*.hpp")
@@ -281,13 +282,12 @@ add_test(NAME odr/two_translation_units COMMAND cdbcm_test_odr)
 set_tests_properties(odr/two_translation_units PROPERTIES LABELS odr)
 endif()
 
-# Compile-fail checks: in the builds that keep CDBCM_BUILD_API_CHECKS (the default), the sanitizer
-# build included: CI compiles that one with Clang, whose diagnostics are its own.
+# Compile-fail checks, in the builds that keep CDBCM_BUILD_API_CHECKS (the default), the sanitizer
+# build included (CI compiles that one with Clang, whose diagnostics are its own): each file must
+# be rejected with a diagnostic naming the unmet requirement. The command line comes from the
+# targets' include directories, so a fresh machine needs nothing else; the flags go through a
+# response file because they are only known at generate time.
 if(CDBCM_BUILD_API_CHECKS)
-
-# Compile-fail: each file must be rejected with a diagnostic naming the unmet requirement. The
-# command line comes from the targets' include directories, so a fresh machine needs nothing
-# else; the flags go through a response file because they are only known at generate time.
 set(cdbcm_ct_flags_file "${CMAKE_CURRENT_BINARY_DIR}/compile_fail/flags_$<CONFIG>.rsp")
 set(cdbcm_ct_eigen_dirs "$<TARGET_PROPERTY:Eigen3::Eigen,INTERFACE_INCLUDE_DIRECTORIES>")
 set(cdbcm_ct_boost_dirs "$<TARGET_PROPERTY:Boost::headers,INTERFACE_INCLUDE_DIRECTORIES>")

@@ -43,8 +43,8 @@ struct fragment_point {
 ///
 /// `Matrix` is the dense matrix type of A and of the Gram pseudo-inverse (Eigen, double by
 /// default). Being a template, the class compiles its decomposition only where a fragment is
-/// built: as a plain class it cost every translation unit that includes simulation.hpp about 6 s
-/// of compile time (Eigen's complete orthogonal decomposition), used or not.
+/// built: as a plain class it cost every translation unit that includes simulation.hpp about 9 s
+/// of compile time at -O3 (Eigen's complete orthogonal decomposition), used or not.
 template <class Matrix = Eigen::MatrixXd>
 class basic_fragment_balance {
   using vector = Eigen::Matrix<typename Matrix::Scalar, Eigen::Dynamic, 1>;
