@@ -3,22 +3,57 @@
 // at tolerance 1e-4 and a 1000-sweep cap, and prints per step the averages of the step_report
 // counters (wall, solve, reduction, internal checks, detection, prepare; sweeps, unlocks, re-solves).
 //
-//   cdbcm_mill_steps PRESET cells|rigid STEPS [D_CELL]
+//   cdbcm_mill_steps PRESET cells|rigid STEPS [D_CELL] [GROUP.KEY=VALUE ...]
 //
 // D_CELL (m) overrides material.d_cell, e.g. 0.002 for one cell per pentagon (no bonds).
+// GROUP.KEY=VALUE sets any numeric or string field of the mill config (docs/mill.md), e.g.
+// balls.density=2500 or numerics.solver=subspace; solver.subspace_interval=N sets the sweeps
+// between two subspace solves. The last line adds the distribution of sweeps per step (median,
+// 90th and 99th percentiles, largest).
+//
+// Saved states, so that solvers are compared from the same flowing bed: state.save=FILE writes the
+// state after the STEPS steps; state.load=FILE starts from it instead of settling (same PRESET and
+// D_CELL; the file keeps the solver settings it was written with, and the measured steps use
+// this command's).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
 
+#include "cdbcm/io/atomic_file.hpp"
+#include "cdbcm/io/checkpoint.hpp"
 #include "cdbcm/mill/mill_config.hpp"
 #include "cdbcm/mill/sample_builder.hpp"
 
+namespace {
+/// Sets the field named "group.key" of c from text; false if there is no such field.
+bool set_field(cdbcm::mill::mill_config& c, std::string_view name, const std::string& text) {
+  bool found = false;
+  cdbcm::mill::for_each_field(c, [&](std::string_view group, std::string_view key, auto& field) {
+    const std::string full = group.empty() ? std::string(key) : std::string(group) + "." + std::string(key);
+    if (full != name) return;
+    found = true;
+    using T = std::remove_reference_t<decltype(field)>;
+    if constexpr (std::is_same_v<T, std::string>)
+      field = text;
+    else if constexpr (std::is_floating_point_v<T>)
+      field = std::stod(text);
+    else
+      field = static_cast<T>(std::stoll(text));
+  });
+  return found;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace cdbcm;
-  if (argc < 4 || argc > 5) {
-    std::fprintf(stderr, "usage: cdbcm_mill_steps PRESET cells|rigid STEPS [D_CELL]\n");
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: cdbcm_mill_steps PRESET cells|rigid STEPS [D_CELL] [GROUP.KEY=VALUE ...]\n");
     return 2;
   }
   try {
@@ -28,18 +63,55 @@ int main(int argc, char** argv) {
     c.numerics.fragments = argv[2];
     const long steps = std::atol(argv[3]);
     if (steps <= 0) throw input_error("STEPS", std::string("must be a positive integer, got ") + argv[3]);
-    if (argc == 5) c.material.d_cell = std::atof(argv[4]);
+    int subspace_interval = 0;
+    std::string save_path, load_path;
+    for (int k = 4; k < argc; ++k) {
+      const std::string arg = argv[k];
+      const std::size_t eq = arg.find('=');
+      if (eq == std::string::npos) {
+        c.material.d_cell = std::stod(arg);
+      } else if (arg.substr(0, eq) == "state.save") {
+        save_path = arg.substr(eq + 1);
+      } else if (arg.substr(0, eq) == "state.load") {
+        load_path = arg.substr(eq + 1);
+      } else if (arg.substr(0, eq) == "solver.subspace_interval") {
+        subspace_interval = std::stoi(arg.substr(eq + 1));
+      } else if (!set_field(c, arg.substr(0, eq), arg.substr(eq + 1))) {
+        throw input_error(arg.substr(0, eq), "no such field of the mill config");
+      }
+    }
     c.validate();
     using clock = std::chrono::steady_clock;
     const auto t_build = clock::now();
-    auto sample = mill::build_sample(c);
+    const std::string fingerprint = std::string(argv[1]) + " d_cell " + std::to_string(c.material.d_cell);
+    auto sample = load_path.empty() ? mill::build_sample(c) : mill::build_sample(c, {}, false);
     auto& sim = sample.sim;
+    if (!load_path.empty()) {
+      io::checkpoint_reader in(load_path, fingerprint);
+      solver::solver_parameters saved;
+      in.io(saved);
+      const solver::solver_parameters wanted = sim.parameters().solver;
+      sim.set_solver_parameters(saved);
+      in.io(sim);
+      in.io(sample.particles);
+      in.io(sample.balls);
+      in.finish();
+      sim.set_solver_parameters(wanted);
+      std::printf("started from %s at t = %.4f s (step %llu)\n", load_path.c_str(), sim.time(),
+                  static_cast<unsigned long long>(sim.step_count()));
+    }
+    if (subspace_interval > 0) {
+      solver::solver_parameters sp = sim.parameters().solver;
+      sp.subspace_interval = subspace_interval;
+      sim.set_solver_parameters(sp);
+    }
+    std::vector<int> per_step;
     std::printf("%s, fragments %s: %zu bodies, %zu bonds, built and settled in %.1f s\n", argv[1], argv[2],
                 sim.bodies().size(), sim.bond_count(),
                 std::chrono::duration<double>(clock::now() - t_build).count());
     std::fflush(stdout);
     double solve = 0, detection = 0, prepare = 0, check = 0, reduce = 0;
-    long sweeps = 0, unlocks = 0, resolves = 0, checks = 0, capped = 0;
+    long sweeps = 0, subspace = 0, unlocks = 0, resolves = 0, checks = 0, capped = 0;
     const auto t0 = clock::now();
     for (long s = 0; s < steps; ++s) {
       const step_report r = sim.step();
@@ -50,6 +122,12 @@ int main(int argc, char** argv) {
       check += r.fragments.check_seconds;
       reduce += r.fragments.reduce_seconds;
       sweeps += r.solve.iterations;
+      subspace += r.solve.subspace_solves;
+      per_step.push_back(r.solve.iterations);
+      if ((s + 1) % 5000 == 0) {
+        std::fprintf(stderr, "step %ld of %ld, t = %.4f s\n", s + 1, steps, sim.time());
+        std::fflush(stderr);
+      }
       capped += !r.solve.converged;
       unlocks += r.fragments.unlocks;
       resolves += r.fragments.resolves;
@@ -60,11 +138,28 @@ int main(int argc, char** argv) {
     std::printf(
         "per step: wall %.5f s, solve %.5f s (reduction %.5f, checks %.5f), detection %.5f s, prepare %.5f "
         "s; "
-        "sweeps %.1f, steps at the cap %ld of %ld; unlocks %ld, re-solves %ld; %.2f us per check; "
+        "sweeps %.1f, subspace solves %.2f, steps at the cap %ld of %ld; unlocks %ld, re-solves %ld; %.2f us "
+        "per check; "
         "%zu breakage events\n",
         per(wall), per(solve), per(reduce), per(check), per(detection), per(prepare),
-        per(static_cast<double>(sweeps)), capped, steps, unlocks, resolves,
-        checks > 0 ? 1e6 * check / static_cast<double>(checks) : 0.0, sim.breakage_events().size());
+        per(static_cast<double>(sweeps)), per(static_cast<double>(subspace)), capped, steps, unlocks,
+        resolves, checks > 0 ? 1e6 * check / static_cast<double>(checks) : 0.0, sim.breakage_events().size());
+    if (!save_path.empty()) {
+      io::checkpoint_writer out(fingerprint);
+      out.io(sim.parameters().solver);
+      out.io(sim);
+      out.io(sample.particles);
+      out.io(sample.balls);
+      io::write_file_atomically(save_path, [&](std::ostream& os) { out.finish(os); });
+      std::printf("state at t = %.4f s written to %s\n", sim.time(), save_path.c_str());
+    }
+    std::sort(per_step.begin(), per_step.end());
+    const auto quantile = [&](double q) {
+      return per_step[std::min(per_step.size() - 1,
+                               static_cast<std::size_t>(q * static_cast<double>(per_step.size())))];
+    };
+    std::printf("sweeps per step: median %d, 90th percentile %d, 99th percentile %d, largest %d\n",
+                quantile(0.5), quantile(0.9), quantile(0.99), per_step.back());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cdbcm_mill_steps: %s\n", e.what());
     return 2;

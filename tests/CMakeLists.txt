@@ -129,6 +129,9 @@ if(CDBCM_BUILD_APPS)
   add_test(NAME mill/unknown_group_lists_top_level_keys COMMAND cdbcm-mill --set nosuch.key=1 --build-only)
   set_tests_properties(mill/unknown_group_lists_top_level_keys PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "nosuch\\.key: .*valid top-level keys: drum, powder, material")
+  add_test(NAME mill/unknown_solver_rejected COMMAND cdbcm-mill --set numerics.solver=newton --build-only)
+  set_tests_properties(mill/unknown_solver_rejected PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "numerics\\.solver.*\"nlgs\" or \"subspace\", got \"newton\"")
   add_test(NAME mill/out_of_range_rejected COMMAND cdbcm-mill --set material.alpha=1.5 --build-only)
   set_tests_properties(mill/out_of_range_rejected PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "material\\.alpha.*1\\.5")

@@ -6,5 +6,6 @@
 #include "cdbcm/laws/cohesive_local_solver.hpp"
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/laws/coulomb_local_solver.hpp"
+#include "cdbcm/laws/local_branch.hpp"
 #include "cdbcm/laws/local_problem.hpp"
 #include "cdbcm/laws/signorini_coulomb.hpp"

@@ -33,6 +33,8 @@
 #include "cdbcm/error.hpp"
 #include "cdbcm/random.hpp"
 #include "cdbcm/solver/contact_row.hpp"
+#include "cdbcm/solver/contact_solver.hpp"
+#include "cdbcm/solver/linear_solver.hpp"
 #include "cdbcm/solver/nlgs.hpp"
 #include "cdbcm/solver/parameters.hpp"
 #include "cdbcm/solver/rigid_fragments.hpp"
@@ -133,6 +135,7 @@ class simulation {
                       const restitution_type& restitution = {}, const sweep_type& sweep = {})
       : params_(params), law_(law), restitution_(restitution), sweep_(sweep) {
     params_.validate();
+    solver::require_method_available<law_type, solver::linear_solver_of_t<Config>>(params_.solver);
     law_.validate();
     restitution_.validate();
     fragments_.set_parameters(params_.fragments);
@@ -277,6 +280,7 @@ class simulation {
   /// Changes the solver settings between steps (for example a tighter tolerance for a phase of a run).
   void set_solver_parameters(const solver::solver_parameters& solver) {
     solver.validate();
+    solver::require_method_available<law_type, solver::linear_solver_of_t<Config>>(solver);
     params_.solver = solver;
   }
   /// The contact law instance.
@@ -333,7 +337,7 @@ class simulation {
   template <class Archive>
   void serialize(Archive& ar) {
     const solver::solver_parameters& sp = params_.solver;
-    const double tag[14] = {params_.time_step,
+    const double tag[15] = {params_.time_step,
                             params_.theta,
                             params_.gravity.x(),
                             params_.gravity.y(),
@@ -346,7 +350,8 @@ class simulation {
                             static_cast<double>(sp.min_iterations) + 1e-3 * sp.check_every,
                             sp.relaxation,
                             static_cast<double>(params_.fragments.mode),
-                            params_.fragments.relock_steps + 1e-6 * params_.fragments.check_max_iterations};
+                            params_.fragments.relock_steps + 1e-6 * params_.fragments.check_max_iterations,
+                            static_cast<double>(sp.method) + 1e-9 * sp.subspace_interval};
     if constexpr (Archive::loading)
       ar.expect(
           tag,
@@ -367,8 +372,8 @@ class simulation {
     ar.io(states_);
     ar.io(status_);
     ar.io(active_);
-    ar.io(work_.order);
-    ar.io(work_.settled);
+    ar.io(contact_solver_.nlgs.order);
+    ar.io(contact_solver_.nlgs.settled);
     ar.io(impulses_);
     ar.io(manifold_cache_);
     ar.io(bonds_);
@@ -434,9 +439,9 @@ class simulation {
     if (fragments_.enabled())
       report.solve = solve_with_fragments(report.fragments);
     else
-      report.solve = solver::nlgs_solve<law_type, sweep_type>(rows_, states_, status_, active_, vel, law_,
-                                                              sweep_, theta * h, h, params_.solver,
-                                                              impulse_floor_, velocity_floor_, work_);
+      report.solve = contact_solver_.template solve<law_type, sweep_type>(
+          rows_, states_, status_, active_, vel, law_, sweep_, theta * h, h, params_.solver, impulse_floor_,
+          velocity_floor_);
     const auto t3 = clock::now();
     just_broke_.assign(rows_.size(), 0);
     advance_bonds(report);
@@ -496,7 +501,7 @@ class simulation {
         velocity_free_, q_mid_};
     const double h = params_.time_step;
     return fragments_.solve(s, bodies_, law_, sweep_, derive_seed(params_.seed, step_), params_.theta * h, h,
-                            params_.solver, impulse_floor_, velocity_floor_, work_, report);
+                            params_.solver, impulse_floor_, velocity_floor_, contact_solver_, report);
   }
 
   void advance_planes(double dt) {
@@ -765,7 +770,7 @@ class simulation {
   std::vector<point_state> states_;
   std::vector<laws::contact_status> status_;
   std::vector<std::uint32_t> active_;
-  solver::nlgs_workspace work_;
+  solver::contact_solver<solver::linear_solver_of_t<Config>> contact_solver_;
   solver::contact_table<laws::impulse2> impulses_;
   solver::contact_table<contact::pair_manifold> manifold_cache_, manifold_cache_next_;
   struct bond_record {

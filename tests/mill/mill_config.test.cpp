@@ -225,8 +225,8 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 32);
-  CHECK(keys.size() == 32);
+  CHECK(count == 33);
+  CHECK(keys.size() == 33);
   CHECK(keys.count(".seed") == 1);
 }
 

@@ -44,7 +44,8 @@ namespace cdbcm::io {
 static_assert(std::endian::native == std::endian::little, "checkpoints are little-endian raw bytes");
 
 inline constexpr char checkpoint_magic[8] = {'C', 'D', 'B', 'C', 'M', 'C', 'K', '1'};
-inline constexpr std::uint32_t checkpoint_format_version = 1;
+/// 2: the solver method and its subspace interval joined the simulation's parameter tag.
+inline constexpr std::uint32_t checkpoint_format_version = 2;
 inline constexpr std::size_t checkpoint_header_size = 32;
 
 /// FNV-1a 64 of `bytes`, continuing from `h`.

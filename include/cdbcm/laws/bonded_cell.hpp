@@ -18,6 +18,7 @@
 #include "cdbcm/error.hpp"
 #include "cdbcm/laws/cohesive_local_solver.hpp"
 #include "cdbcm/laws/concepts.hpp"
+#include "cdbcm/laws/local_branch.hpp"
 #include "cdbcm/laws/signorini_coulomb.hpp"
 
 namespace cdbcm::laws {
@@ -89,17 +90,17 @@ struct bonded_cell {
     if (!s.bonded) return friction.solve_local(p, s.friction);
     const double n_c = c_n * s.length * p.time_step;
     const shear_envelope shear = make_shear_envelope(envelope, n_c, beta * n_c, mu);
-    // While sticking the target is w = u+ + k (excess drift) / (theta h) = 0, the excess being the
-    // part of the drift beyond the dead band: small drifts, which the finite solve leaves
-    // anyway, are not chased, and the drift stays bounded by about drift_band epsilon.
-    const double band = drift_band * epsilon;
-    const auto excess = [&](double drift_velocity) {
-      const double d = drift_velocity * p.theta_h;
-      const double beyond = std::max(std::abs(d) - band, 0.0);
-      return drift_correction * std::copysign(beyond, d) / p.theta_h;
-    };
-    return solve_cohesive_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + excess(p.restitution_shift.t),
-                                p.b_n + excess(p.restitution_shift.n), n_c, shear);
+    const velocity2 c = drift_offset(p);
+    return solve_cohesive_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + c.t, p.b_n + c.n, n_c, shear);
+  }
+
+  /// Requirement (8) of ContactLaw: an intact point that sticks is rigid (w + c = 0, c its drift
+  /// offset); one at a threshold is held; the others are the friction law's.
+  local_branch branch(const local_problem& p, const point_state& s,
+                      contact_status status) const requires HasLinearBranch<Friction> {
+    if (!s.bonded) return friction.branch(p, s.friction, status);
+    if (status == contact_status::stick) return {branch_kind::stick, drift_offset(p), {}};
+    return {branch_kind::hold, drift_offset(p), {}};
   }
 
   /// End-of-step update of an intact point from its relative velocities at the start and the end
@@ -117,6 +118,20 @@ struct bonded_cell {
     return false;
   }
 
+  /// The velocity an intact point adds to W R + b (m/s). While sticking the target is
+  /// w = u+ + k (excess drift) / (theta h) = 0, the excess being the part of the drift beyond the
+  /// dead band: small drifts, which the finite solve leaves anyway, are not chased, and the drift
+  /// stays bounded by about drift_band epsilon.
+  velocity2 drift_offset(const local_problem& p) const {
+    const double band = drift_band * epsilon;
+    const auto excess = [&](double drift_velocity) {
+      const double d = drift_velocity * p.theta_h;
+      const double beyond = std::max(std::abs(d) - band, 0.0);
+      return drift_correction * std::copysign(beyond, d) / p.theta_h;
+    };
+    return {excess(p.restitution_shift.t), excess(p.restitution_shift.n)};
+  }
+
   /// Throws input_error naming the field (contact_law.c_n, ...) for a parameter out of range.
   void validate() const {
     require_non_negative("contact_law.c_n", c_n);
@@ -132,5 +147,6 @@ struct bonded_cell {
 static_assert(ContactLaw<bonded_cell<>>);
 static_assert(HasPointStateFactory<bonded_cell<>>);
 static_assert(BondingLaw<bonded_cell<>>);
+static_assert(HasLinearBranch<bonded_cell<>>);
 
 }  // namespace cdbcm::laws

@@ -29,6 +29,9 @@ namespace cdbcm::laws {
 ///  Optional:
 ///  (7) law.make_point_state(pair_kind) -> point_state: the state of a newly detected point. Without it
 ///      the simulator value-initialises point_state.
+///  (8) law.branch(problem, state, status) -> local_branch: the linear conditions of the branch
+///      solve_local's result lies on (laws/local_branch.hpp, HasLinearBranch). Without it the
+///      subspace solver method is not available for the law.
 template <class L>
 concept ContactLaw = std::copyable<L> && std::default_initializable<L> && requires {
   { L::name } -> std::convertible_to<std::string_view>;

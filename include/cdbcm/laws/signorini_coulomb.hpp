@@ -25,6 +25,7 @@
 #include "cdbcm/error.hpp"
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/laws/coulomb_local_solver.hpp"
+#include "cdbcm/laws/local_branch.hpp"
 
 namespace cdbcm::laws {
 
@@ -48,7 +49,7 @@ inline double unilateral_normal_shift(const local_problem& p) {
 /// Signorini + Coulomb on the restitution-weighted velocity \f$ w = u^+ + E u^- \f$:
 /// \f[ 0 \le R_n \perp \tilde w_n \ge 0, \qquad |R_t| \le \mu R_n, \qquad
 ///     |R_t| < \mu R_n \Rightarrow w_t = 0, \qquad |R_t| = \mu R_n \Rightarrow R_t w_t \le 0. \f]
-/// The paper's contact law (mu = 0.4); models ContactLaw with the optional requirement (7).
+/// The paper's contact law (mu = 0.4); models ContactLaw with the optional requirements (7) and (8).
 struct signorini_coulomb {
   /// Requirement (2) of ContactLaw.
   static constexpr std::string_view name = "signorini_coulomb";
@@ -79,6 +80,11 @@ struct signorini_coulomb {
                                p.b_n + detail::unilateral_normal_shift(p), s.mu);
   }
 
+  /// Requirement (8): the branch of solve_local's result, with its restitution and gap shifts.
+  local_branch branch(const local_problem& p, const point_state& s, contact_status status) const {
+    return coulomb_branch(status, {p.restitution_shift.t, detail::unilateral_normal_shift(p)}, s.mu);
+  }
+
   /// Requirement (6): mu >= 0, wall_mu finite.
   void validate() const {
     require_non_negative("contact_law.mu", mu);
@@ -107,6 +113,11 @@ struct frictionless {
                                p.b_n + detail::unilateral_normal_shift(p), 0.0);
   }
 
+  /// Requirement (8): as signorini_coulomb's with mu = 0.
+  local_branch branch(const local_problem& p, const point_state&, contact_status status) const {
+    return coulomb_branch(status, {p.restitution_shift.t, detail::unilateral_normal_shift(p)}, 0.0);
+  }
+
   /// Nothing to check.
   void validate() const {}
 };
@@ -114,5 +125,7 @@ struct frictionless {
 static_assert(ContactLaw<signorini_coulomb>);
 static_assert(HasPointStateFactory<signorini_coulomb>);
 static_assert(ContactLaw<frictionless>);
+static_assert(HasLinearBranch<signorini_coulomb>);
+static_assert(HasLinearBranch<frictionless>);
 
 }  // namespace cdbcm::laws

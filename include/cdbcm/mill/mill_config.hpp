@@ -118,6 +118,10 @@ struct numerics_config {
   /// swept) or "rigid" (an intact fragment is one rigid body, its bonds checked exactly after the
   /// solve; solver/rigid_fragments.hpp). Breakage is decided at the cell level either way.
   std::string fragments = "cells";
+  /// How each step's contact problem is solved: "nlgs" (nonlinear Gauss-Seidel alone, the
+  /// reference) or "subspace" (Gauss-Seidel sweeps alternated with a sparse linear solve on the
+  /// branches they found; solver/subspace_solve.hpp).
+  std::string solver = "nlgs";
   /// Memberwise comparison.
   bool operator==(const numerics_config&) const = default;
 };
@@ -186,6 +190,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "alert_distance", c.numerics.alert_distance);
   visit("numerics", "verlet_skin", c.numerics.verlet_skin);
   visit("numerics", "fragments", c.numerics.fragments);
+  visit("numerics", "solver", c.numerics.solver);
   visit("output", "samples", c.output.samples);
   visit("output", "vtk_interval", c.output.vtk_interval);
   visit("output", "checkpoint_interval", c.output.checkpoint_interval);
@@ -383,6 +388,8 @@ inline void mill_config::validate() const {
   if (numerics.fragments != "cells" && numerics.fragments != "rigid")
     throw input_error("numerics.fragments",
                       "must be \"cells\" or \"rigid\", got \"" + numerics.fragments + "\"");
+  if (numerics.solver != "nlgs" && numerics.solver != "subspace")
+    throw input_error("numerics.solver", "must be \"nlgs\" or \"subspace\", got \"" + numerics.solver + "\"");
 
   detail::check_int("output.samples", output.samples, 1, 1000000000);
   check_non_negative("output.vtk_interval", output.vtk_interval, "s");

@@ -27,6 +27,7 @@
 #include "cdbcm/mill/packing.hpp"
 #include "cdbcm/random.hpp"
 #include "cdbcm/simulation.hpp"
+#include "cdbcm/solver/sparse_least_squares.hpp"
 #include "cdbcm/tessellation/concepts.hpp"
 #include "cdbcm/tessellation/voronoi.hpp"
 
@@ -35,7 +36,8 @@ namespace cdbcm::mill {
 /// The simulator of the mill: the paper's BCM law (cells) with Coulomb friction afterwards and
 /// between all bodies, the weighted-mean restitution rule, shuffled sweeps.
 struct mill_simulation_config : default_config {
-  using contact_law = laws::bonded_cell<>;  ///< cohesive cells, Coulomb friction once broken
+  using contact_law = laws::bonded_cell<>;             ///< cohesive cells, Coulomb friction once broken
+  using linear_solver = solver::sparse_least_squares;  ///< for numerics.solver = "subspace"
 };
 
 /// What the builder made (the quantities a user checks before a long run).
@@ -93,6 +95,8 @@ inline simulation_parameters run_parameters(const mill_config& c) {
   p.solver.max_iterations = c.numerics.max_iterations;
   p.fragments.mode =
       c.numerics.fragments == "rigid" ? solver::fragment_mode::rigid : solver::fragment_mode::cells;
+  p.solver.method =
+      c.numerics.solver == "subspace" ? solver::solver_method::subspace : solver::solver_method::nlgs;
   return p;
 }
 
@@ -207,6 +211,7 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
   sp.alert_distance = std::max(c.numerics.alert_distance, 0.1 * c.powder.d_min);
   sp.verlet_skin = std::max(c.numerics.verlet_skin, 0.25 * c.powder.d_min);
   sp.solver.max_iterations = std::min(c.numerics.max_iterations, 200);
+  sp.solver.method = solver::solver_method::nlgs;  // the settling's own solve, whatever the run's
   laws::signorini_coulomb settle_law;
   settle_law.mu = c.material.mu;
   settle_law.wall_mu = c.drum.wall_mu;

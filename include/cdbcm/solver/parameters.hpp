@@ -25,6 +25,16 @@ enum class convergence_norm : std::uint8_t {
   impulse_change,
 };
 
+/// How a step's contact problem is solved (docs/theory.md, "Subspace minimisation").
+enum class solver_method : std::uint8_t {
+  /// Nonlinear Gauss-Seidel alone (solver/nlgs.hpp): the reference.
+  nlgs,
+  /// Gauss-Seidel sweeps that find each point's branch, alternated with one sparse linear solve
+  /// of the whole step on those branches (solver/subspace_solve.hpp): immune to mass ratios and
+  /// to the one-contact-per-sweep propagation of Gauss-Seidel once the branches are right.
+  subspace,
+};
+
 /// Convergence of nonlinear Gauss-Seidel. The max test catches a newly created, under-resolved
 /// contact that the mean would hide (the "newcomer" problem of quadratic norms).
 struct solver_parameters {
@@ -35,6 +45,8 @@ struct solver_parameters {
   int min_iterations = 2;      ///< sweeps always done, >= 1
   int check_every = 5;         ///< sweeps between convergence checks, >= 1
   double relaxation = 1.0;     ///< R <- w R* + (1 - w) R_old, in (0, 1]
+  solver_method method = solver_method::nlgs;  ///< Gauss-Seidel alone, or with subspace solves
+  int subspace_interval = 10;                  ///< sweeps between two subspace solves (method subspace), >= 1
 
   /// Throws input_error naming the field (solver.tolerance, ...) of a value out of range.
   void validate() const {
@@ -44,6 +56,7 @@ struct solver_parameters {
     require_in_range("solver.min_iterations", min_iterations, 1, 1e9);
     require_in_range("solver.check_every", check_every, 1, 1e9);
     require_in_range("solver.relaxation", relaxation, 1e-6, 1.0);
+    require_in_range("solver.subspace_interval", subspace_interval, 1, 1e9);
   }
 };
 
@@ -55,6 +68,7 @@ struct solve_report {
   double mean_change = 0;           ///< e_mean of the last checked sweep
   double max_change = 0;            ///< e_max of the last checked sweep
   std::uint32_t active_points = 0;  ///< points in the sweep
+  int subspace_solves = 0;          ///< sparse linear solves done (method subspace)
 };
 
 }  // namespace cdbcm::solver

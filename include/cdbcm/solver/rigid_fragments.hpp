@@ -209,11 +209,13 @@ class rigid_fragments {
   /// cell's velocity as a cell-level solve would (internal points: their checked impulses).
   /// `sweep_seed` seeds the sweep order before every solve, so that a re-solve with nothing left
   /// locked is the very solve of `cells` mode.
-  template <laws::ContactLaw Law, sweep::SweepOrder Sweep>
+  /// `solver` is the contact solver of the step (solver/contact_solver.hpp): it solves the reduced
+  /// problem, or the cell-level one when nothing is locked, by the method params names.
+  template <laws::ContactLaw Law, sweep::SweepOrder Sweep, class ContactSolver>
   solve_report solve(const fragment_step<typename Law::point_state>& s, const body::body_store& bodies,
                      const Law& law, Sweep& order, std::uint64_t sweep_seed, double theta_h, double time_step,
                      const solver_parameters& params, double impulse_floor, double velocity_floor,
-                     nlgs_workspace& work, fragment_report& report) {
+                     ContactSolver& solver, fragment_report& report) {
     using clock = std::chrono::steady_clock;
     const auto seconds = [](clock::time_point a, clock::time_point b) {
       return std::chrono::duration<double>(b - a).count();
@@ -236,18 +238,20 @@ class rigid_fragments {
       report.reduce_seconds += seconds(t0, t1);
       if (!reduced) {
         const solve_report r =
-            nlgs_solve<Law, Sweep>(s.rows, s.states, s.status, s.active, s.velocities, law, order, theta_h,
-                                   time_step, params, impulse_floor, velocity_floor, work);
+            solver.template solve<Law, Sweep>(s.rows, s.states, s.status, s.active, s.velocities, law, order,
+                                              theta_h, time_step, params, impulse_floor, velocity_floor);
         total.iterations += r.iterations;
+        total.subspace_solves += r.subspace_solves;
         total.converged = r.converged;
         total.mean_change = r.mean_change;
         total.max_change = r.max_change;
         break;
       }
-      const solve_report r = nlgs_solve<Law, Sweep>(reduced_rows_, reduced_states_, reduced_status_,
-                                                    reduced_active_, reduced_velocities_, law, order, theta_h,
-                                                    time_step, params, impulse_floor, velocity_floor, work);
+      const solve_report r = solver.template solve<Law, Sweep>(
+          reduced_rows_, reduced_states_, reduced_status_, reduced_active_, reduced_velocities_, law, order,
+          theta_h, time_step, params, impulse_floor, velocity_floor);
       total.iterations += r.iterations;
+      total.subspace_solves += r.subspace_solves;
       total.converged = r.converged;
       total.mean_change = r.mean_change;
       total.max_change = r.max_change;
