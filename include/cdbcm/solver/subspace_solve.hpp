@@ -4,10 +4,11 @@
 // projected Gauss-Seidel subspace minimization method", GRAPP 2010; docs/theory.md, "Subspace
 // minimisation").
 //
-// Gauss-Seidel moves an impulse by one contact per sweep, and a ball 260 times heavier than the
-// pentagons it rests on needs its weight carried down a chain of light bodies: thousands of sweeps
-// (docs/performance.md, "The dense bed"). But the branches (open, stick, slide, and which way) are
-// found in tens. On fixed branches the law is linear (laws/local_branch.hpp), and so is the whole
+// Gauss-Seidel moves an impulse by one contact per sweep, and a block 1000 times heavier than the
+// ones it rests on needs its weight carried down the chain: thousands of sweeps. Where the
+// branches (open, stick, slide, and which way) are found in tens, as in such a stack, a linear
+// solve finishes the step; where they are not, as in the mill's dense bed, it does not help
+// (docs/performance.md, "The dense bed"). On fixed branches the law is linear (laws/local_branch.hpp), and so is the whole
 // step: with y the impulse changes along each point's free directions B (stick: both components;
 // slide: d = (s mu, 1)) and E the conditions (stick: w_t, w_n; slide: w_n),
 //   E (u + c) + E W B y = 0,        W = H^T M^-1 H (the Delassus operator),
@@ -17,8 +18,9 @@
 // bodies (the walls' ground slot, kinematic drums) add nothing.
 //
 // Hyperstatic clusters make K singular (two points per side, dense piles: the impulses are not
-// unique). A proximal term eps diag(W) on the diagonal picks the solution nearest the current
-// impulses, and one refinement with the same factors removes its bias on the determinate part.
+// unique), and their velocity targets disagree slightly: the linear solver policy solves in the
+// least-squares sense (solver/sparse_least_squares.hpp), and a second solve with the same factors
+// on the remaining residual refines the first.
 // A wrong branch guess can give a step far outside the law (a tensile impulse, a point outside
 // its cone): the step is kept only if it lowers the Jacobi residual sum |W_aa (R*_a - R_a)|^2,
 // R*_a the law's local solution at the new velocities; otherwise everything is put back.
