@@ -8,9 +8,10 @@
 // ones it rests on needs its weight carried down the chain: thousands of sweeps. Where the
 // branches (open, stick, slide, and which way) are found in tens, as in such a stack, a linear
 // solve finishes the step; where they are not, as in the mill's dense bed, it does not help
-// (docs/performance.md, "The dense bed"). On fixed branches the law is linear (laws/local_branch.hpp), and so is the whole
-// step: with y the impulse changes along each point's free directions B (stick: both components;
-// slide: d = (s mu, 1)) and E the conditions (stick: w_t, w_n; slide: w_n),
+// (docs/performance.md, "The dense bed"). On fixed branches the law is linear
+// (laws/local_branch.hpp), and so is the whole step: with y the impulse changes along each
+// point's free directions B (stick: both components; slide: d = (s mu, 1)) and E the conditions
+// (stick: w_t, w_n; slide: w_n),
 //   E (u + c) + E W B y = 0,        W = H^T M^-1 H (the Delassus operator),
 // a square, sparse system, nonsymmetric where points slide. K = E W B is assembled body by body:
 // a body k adds G_a M_k^-1 G_b^T to every pair of points a, b it touches, G the point's rows of
