@@ -48,6 +48,23 @@ inline laws::velocity2 relative_velocity(const contact_row& c, const body::body_
           c.nx * dvx + c.ny * dvy + bi.omega * c.rni - bj.omega * c.rnj - c.wall_n};
 }
 
+/// The local problem of point c whose current relative velocity is u: b = u - W R, the point's
+/// own impulse taken out (laws/local_problem.hpp).
+inline laws::local_problem local_problem_of(const contact_row& c, const laws::velocity2& u, double theta_h,
+                                            double time_step) {
+  laws::local_problem p;
+  p.w_tt = c.w_tt;
+  p.w_tn = c.w_tn;
+  p.w_nn = c.w_nn;
+  p.b_t = u.t - (c.w_tt * c.r_t + c.w_tn * c.r_n);
+  p.b_n = u.n - (c.w_tn * c.r_t + c.w_nn * c.r_n);
+  p.restitution_shift = c.shift;
+  p.gap = c.gap;
+  p.theta_h = theta_h;
+  p.time_step = time_step;
+  return p;
+}
+
 /// Sets the diagonal Delassus block W of the point from its lever arms and the two bodies' inverse
 /// masses and inertias (file comment). W_tt is kept at least 1e-6 W_nn, which keeps the block
 /// invertible for a point on the axis.

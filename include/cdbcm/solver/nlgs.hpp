@@ -79,16 +79,7 @@ struct nlgs_pass {
       body::body_velocity& bi = bodies[c.i];
       body::body_velocity& bj = bodies[c.j];
       const laws::velocity2 u = relative_velocity(c, bi, bj);
-      laws::local_problem p;
-      p.w_tt = c.w_tt;
-      p.w_tn = c.w_tn;
-      p.w_nn = c.w_nn;
-      p.b_t = u.t - (c.w_tt * c.r_t + c.w_tn * c.r_n);
-      p.b_n = u.n - (c.w_tn * c.r_t + c.w_nn * c.r_n);
-      p.restitution_shift = c.shift;
-      p.gap = c.gap;
-      p.theta_h = theta_h;
-      p.time_step = time_step;
+      const laws::local_problem p = local_problem_of(c, u, theta_h, time_step);
       const laws::local_solution s = law.solve_local(p, states[a]);
       if (measure && by_velocity) {
         const laws::velocity2 last = settled[a];

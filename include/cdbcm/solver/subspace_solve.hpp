@@ -77,18 +77,7 @@ namespace detail {
 /// The local problem of row c at the current body velocities, as nlgs_pass builds it.
 inline laws::local_problem local_problem_at(const contact_row& c, const body::body_velocity& bi,
                                             const body::body_velocity& bj, double theta_h, double time_step) {
-  const laws::velocity2 u = relative_velocity(c, bi, bj);
-  laws::local_problem p;
-  p.w_tt = c.w_tt;
-  p.w_tn = c.w_tn;
-  p.w_nn = c.w_nn;
-  p.b_t = u.t - (c.w_tt * c.r_t + c.w_tn * c.r_n);
-  p.b_n = u.n - (c.w_tn * c.r_t + c.w_nn * c.r_n);
-  p.restitution_shift = c.shift;
-  p.gap = c.gap;
-  p.theta_h = theta_h;
-  p.time_step = time_step;
-  return p;
+  return local_problem_of(c, relative_velocity(c, bi, bj), theta_h, time_step);
 }
 
 /// Jacobi residual of the points: sum over a of |W_aa (R*_a - R_a)|^2 ((m/s)^2), R*_a the local
@@ -217,7 +206,7 @@ subspace_step(std::span<contact_row> rows, std::span<const typename Law::point_s
     if (movable(bodies[c.j]) && c.j != c.i) add(c.j, -1.0, c.rtj, c.rnj);
   }
 
-  // 3. K = E W B body by body, plus the proximal diagonal; the right-hand side -E (u + c).
+  // 3. K = E W B body by body; the right-hand side -E (u + c).
   work.entries.clear();
   for (std::size_t b = 0; b < n_bodies; ++b) {
     const double im = bodies[b].inv_mass, ii = bodies[b].inv_inertia;
@@ -235,19 +224,23 @@ subspace_step(std::span<contact_row> rows, std::span<const typename Law::point_s
     }
   }
   work.rhs.assign(unknowns, 0.0);
-  for (std::size_t k = 0; k < n_active; ++k) {
-    if (work.first[k] == none) continue;
-    const contact_row& c = rows[active[k]];
-    const laws::local_branch& br = work.branch[k];
-    const laws::velocity2 u = relative_velocity(c, bodies[c.i], bodies[c.j]);
-    const std::uint32_t f = work.first[k];
-    if (br.kind == laws::branch_kind::stick) {
-      work.rhs[f] = -(u.t + br.offset.t);
-      work.rhs[f + 1] = -(u.n + br.offset.n);
-    } else {
-      work.rhs[f] = -(u.n + br.offset.n);
+  // The right-hand side -E (u + c) at the current velocities.
+  const auto fill_rhs = [&] {
+    for (std::size_t k = 0; k < n_active; ++k) {
+      if (work.first[k] == none) continue;
+      const contact_row& c = rows[active[k]];
+      const laws::local_branch& br = work.branch[k];
+      const laws::velocity2 u = relative_velocity(c, bodies[c.i], bodies[c.j]);
+      const std::uint32_t f = work.first[k];
+      if (br.kind == laws::branch_kind::stick) {
+        work.rhs[f] = -(u.t + br.offset.t);
+        work.rhs[f + 1] = -(u.n + br.offset.n);
+      } else {
+        work.rhs[f] = -(u.n + br.offset.n);
+      }
     }
-  }
+  };
+  fill_rhs();
   if (!linear.factor(std::span<const sparse_entry>(work.entries), unknowns)) {
     put_back();
     return out;
@@ -276,19 +269,7 @@ subspace_step(std::span<contact_row> rows, std::span<const typename Law::point_s
   };
   linear.solve(std::span<double>(work.rhs));
   apply();
-  for (std::size_t k = 0; k < n_active; ++k) {
-    if (work.first[k] == none) continue;
-    const contact_row& c = rows[active[k]];
-    const laws::local_branch& br = work.branch[k];
-    const laws::velocity2 u = relative_velocity(c, bodies[c.i], bodies[c.j]);
-    const std::uint32_t f = work.first[k];
-    if (br.kind == laws::branch_kind::stick) {
-      work.rhs[f] = -(u.t + br.offset.t);
-      work.rhs[f + 1] = -(u.n + br.offset.n);
-    } else {
-      work.rhs[f] = -(u.n + br.offset.n);
-    }
-  }
+  fill_rhs();
   linear.solve(std::span<double>(work.rhs));
   apply();
 
