@@ -8,8 +8,8 @@
 // D_CELL (m) overrides material.d_cell, e.g. 0.002 for one cell per pentagon (no bonds).
 // GROUP.KEY=VALUE sets any numeric or string field of the mill config (docs/mill.md), e.g.
 // balls.density=2500 or numerics.solver=subspace; solver.subspace_interval=N sets the sweeps
-// between two subspace solves. The last line adds the distribution of sweeps per step (median,
-// 90th and 99th percentiles, largest).
+// between two subspace solves, solver.anderson_depth=N the sweeps Anderson mixing combines. The last line
+// adds the distribution of sweeps per step (median, 90th and 99th percentiles, largest).
 //
 // Saved states, so that solvers are compared from the same flowing bed: state.save=FILE writes the
 // state after the STEPS steps; state.load=FILE starts from it instead of settling (same PRESET and
@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     c.numerics.fragments = argv[2];
     const long steps = std::atol(argv[3]);
     if (steps <= 0) throw input_error("STEPS", std::string("must be a positive integer, got ") + argv[3]);
-    int subspace_interval = 0;
+    int subspace_interval = 0, anderson_depth = 0;
     std::string save_path, load_path;
     for (int k = 4; k < argc; ++k) {
       const std::string arg = argv[k];
@@ -76,6 +76,9 @@ int main(int argc, char** argv) {
         load_path = arg.substr(eq + 1);
       } else if (arg.substr(0, eq) == "solver.subspace_interval") {
         subspace_interval = std::stoi(arg.substr(eq + 1));
+      } else if (arg.substr(0, eq) == "solver.anderson_depth") {
+        anderson_depth = std::stoi(arg.substr(eq + 1));
+
       } else if (!set_field(c, arg.substr(0, eq), arg.substr(eq + 1))) {
         throw input_error(arg.substr(0, eq), "no such field of the mill config");
       }
@@ -100,12 +103,15 @@ int main(int argc, char** argv) {
       std::printf("started from %s at t = %.4f s (step %llu)\n", load_path.c_str(), sim.time(),
                   static_cast<unsigned long long>(sim.step_count()));
     }
-    if (subspace_interval > 0) {
+    if (subspace_interval > 0 || anderson_depth > 0) {
       solver::solver_parameters sp = sim.parameters().solver;
-      sp.subspace_interval = subspace_interval;
+      if (subspace_interval > 0) sp.subspace_interval = subspace_interval;
+      if (anderson_depth > 0) sp.anderson_depth = anderson_depth;
       sim.set_solver_parameters(sp);
     }
     std::vector<int> per_step;
+    // At the steps that reach the cap: which of the two bounds failed, and by how much.
+    std::vector<double> capped_mean, capped_max;
     std::printf("%s, fragments %s: %zu bodies, %zu bonds, built and settled in %.1f s\n", argv[1], argv[2],
                 sim.bodies().size(), sim.bond_count(),
                 std::chrono::duration<double>(clock::now() - t_build).count());
@@ -129,6 +135,10 @@ int main(int argc, char** argv) {
         std::fflush(stderr);
       }
       capped += !r.solve.converged;
+      if (!r.solve.converged) {
+        capped_mean.push_back(r.solve.mean_change / c.numerics.tolerance);
+        capped_max.push_back(r.solve.max_change / c.numerics.tolerance);
+      }
       unlocks += r.fragments.unlocks;
       resolves += r.fragments.resolves;
       checks += r.fragments.checks;
@@ -160,6 +170,21 @@ int main(int argc, char** argv) {
     };
     std::printf("sweeps per step: median %d, 90th percentile %d, 99th percentile %d, largest %d\n",
                 quantile(0.5), quantile(0.9), quantile(0.99), per_step.back());
+    if (!capped_mean.empty()) {
+      const double max_bound = sim.parameters().solver.max_factor;
+      const auto above = [](const std::vector<double>& v, double bound) {
+        return std::count_if(v.begin(), v.end(), [&](double x) { return x >= bound; });
+      };
+      const auto median = [](std::vector<double> v) {
+        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+        return v[v.size() / 2];
+      };
+      std::printf(
+          "at the cap (%zu steps): e_mean above the tolerance in %ld, e_max above its bound in %ld; medians "
+          "e_mean %.3g and e_max %.3g times the tolerance\n",
+          capped_mean.size(), static_cast<long>(above(capped_mean, 1.0)),
+          static_cast<long>(above(capped_max, max_bound)), median(capped_mean), median(capped_max));
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cdbcm_mill_steps: %s\n", e.what());
     return 2;

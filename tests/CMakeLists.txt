@@ -131,7 +131,7 @@ if(CDBCM_BUILD_APPS)
                        PASS_REGULAR_EXPRESSION "nosuch\\.key: .*valid top-level keys: drum, powder, material")
   add_test(NAME mill/unknown_solver_rejected COMMAND cdbcm-mill --set numerics.solver=newton --build-only)
   set_tests_properties(mill/unknown_solver_rejected PROPERTIES LABELS mill
-                       PASS_REGULAR_EXPRESSION "numerics\\.solver.*\"nlgs\" or \"subspace\", got \"newton\"")
+                       PASS_REGULAR_EXPRESSION "numerics\\.solver.*\"nlgs\", \"subspace\" or \"anderson\", got \"newton\"")
   add_test(NAME mill/out_of_range_rejected COMMAND cdbcm-mill --set material.alpha=1.5 --build-only)
   set_tests_properties(mill/out_of_range_rejected PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "material\\.alpha.*1\\.5")

@@ -135,7 +135,8 @@ class simulation {
                       const restitution_type& restitution = {}, const sweep_type& sweep = {})
       : params_(params), law_(law), restitution_(restitution), sweep_(sweep) {
     params_.validate();
-    solver::require_method_available<law_type, solver::linear_solver_of_t<Config>>(params_.solver);
+    solver::require_method_available<law_type, solver::linear_solver_of_t<Config>, sweep_type>(
+        params_.solver);
     law_.validate();
     restitution_.validate();
     fragments_.set_parameters(params_.fragments);
@@ -280,7 +281,7 @@ class simulation {
   /// Changes the solver settings between steps (for example a tighter tolerance for a phase of a run).
   void set_solver_parameters(const solver::solver_parameters& solver) {
     solver.validate();
-    solver::require_method_available<law_type, solver::linear_solver_of_t<Config>>(solver);
+    solver::require_method_available<law_type, solver::linear_solver_of_t<Config>, sweep_type>(solver);
     params_.solver = solver;
   }
   /// The contact law instance.
@@ -337,6 +338,9 @@ class simulation {
   template <class Archive>
   void serialize(Archive& ar) {
     const solver::solver_parameters& sp = params_.solver;
+    // The depth only where it matters, so that the checkpoints of the other methods stay as they were.
+    const double method = static_cast<double>(sp.method) + 1e-9 * sp.subspace_interval +
+                          (sp.method == solver::solver_method::anderson ? 1e-12 * sp.anderson_depth : 0.0);
     const double tag[15] = {params_.time_step,
                             params_.theta,
                             params_.gravity.x(),
@@ -351,7 +355,7 @@ class simulation {
                             sp.relaxation,
                             static_cast<double>(params_.fragments.mode),
                             params_.fragments.relock_steps + 1e-6 * params_.fragments.check_max_iterations,
-                            static_cast<double>(sp.method) + 1e-9 * sp.subspace_interval};
+                            method};
     if constexpr (Archive::loading)
       ar.expect(
           tag,

@@ -2,6 +2,7 @@
 // Module header: every public header of cdbcm/solver/, the body-level NLGS, the sweep orders, the
 // Delassus-level NLGS and its natural-map error. Kept complete by tests/static/umbrella_check.cmake.
 
+#include "cdbcm/solver/anderson_acceleration.hpp"
 #include "cdbcm/solver/contact_row.hpp"
 #include "cdbcm/solver/contact_solver.hpp"
 #include "cdbcm/solver/delassus.hpp"

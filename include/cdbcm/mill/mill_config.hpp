@@ -120,7 +120,8 @@ struct numerics_config {
   std::string fragments = "cells";
   /// How each step's contact problem is solved: "nlgs" (nonlinear Gauss-Seidel alone, the
   /// reference) or "subspace" (Gauss-Seidel sweeps alternated with a sparse linear solve on the
-  /// branches they found; solver/subspace_solve.hpp).
+  /// branches they found; solver/subspace_solve.hpp) or "anderson" (Gauss-Seidel sweeps mixed by
+  /// Anderson acceleration over the last 5; solver/anderson_acceleration.hpp).
   std::string solver = "nlgs";
   /// Memberwise comparison.
   bool operator==(const numerics_config&) const = default;
@@ -388,8 +389,9 @@ inline void mill_config::validate() const {
   if (numerics.fragments != "cells" && numerics.fragments != "rigid")
     throw input_error("numerics.fragments",
                       "must be \"cells\" or \"rigid\", got \"" + numerics.fragments + "\"");
-  if (numerics.solver != "nlgs" && numerics.solver != "subspace")
-    throw input_error("numerics.solver", "must be \"nlgs\" or \"subspace\", got \"" + numerics.solver + "\"");
+  if (numerics.solver != "nlgs" && numerics.solver != "subspace" && numerics.solver != "anderson")
+    throw input_error("numerics.solver",
+                      "must be \"nlgs\", \"subspace\" or \"anderson\", got \"" + numerics.solver + "\"");
 
   detail::check_int("output.samples", output.samples, 1, 1000000000);
   check_non_negative("output.vtk_interval", output.vtk_interval, "s");

@@ -95,8 +95,9 @@ inline simulation_parameters run_parameters(const mill_config& c) {
   p.solver.max_iterations = c.numerics.max_iterations;
   p.fragments.mode =
       c.numerics.fragments == "rigid" ? solver::fragment_mode::rigid : solver::fragment_mode::cells;
-  p.solver.method =
-      c.numerics.solver == "subspace" ? solver::solver_method::subspace : solver::solver_method::nlgs;
+  p.solver.method = c.numerics.solver == "subspace"   ? solver::solver_method::subspace
+                    : c.numerics.solver == "anderson" ? solver::solver_method::anderson
+                                                      : solver::solver_method::nlgs;
   return p;
 }
 

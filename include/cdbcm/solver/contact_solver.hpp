@@ -1,10 +1,11 @@
 #pragma once
 // The step's contact solve by the method the parameters name (solver_parameters::method):
-// nonlinear Gauss-Seidel alone (solver/nlgs.hpp), or bursts of subspace_interval Gauss-Seidel
+// nonlinear Gauss-Seidel alone (solver/nlgs.hpp); bursts of subspace_interval Gauss-Seidel
 // sweeps each followed, while the tolerance is not met, by one subspace step
-// (solver/subspace_solve.hpp). Sweeps are counted over the bursts against max_iterations, and
-// convergence is always decided by Gauss-Seidel's own test on a sweep (a subspace step only moves
-// the impulses), so both methods stop on the same criterion.
+// (solver/subspace_solve.hpp); or Gauss-Seidel sweeps in one order per step mixed by Anderson
+// acceleration (solver/anderson_acceleration.hpp). Sweeps are counted against max_iterations, and
+// convergence is always decided by Gauss-Seidel's own test on a sweep (a subspace or mixing step
+// only moves the impulses), so every method stops on the same criterion.
 
 #include <algorithm>
 #include <span>
@@ -13,11 +14,13 @@
 #include "cdbcm/error.hpp"
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/laws/local_branch.hpp"
+#include "cdbcm/solver/anderson_acceleration.hpp"
 #include "cdbcm/solver/linear_solver.hpp"
 #include "cdbcm/solver/nlgs.hpp"
 #include "cdbcm/solver/parameters.hpp"
 #include "cdbcm/solver/subspace_solve.hpp"
 #include "cdbcm/solver/sweep/concepts.hpp"
+#include "cdbcm/solver/sweep/parallel_concepts.hpp"
 
 namespace cdbcm::solver {
 
@@ -25,8 +28,9 @@ namespace cdbcm::solver {
 template <class Law, class Linear>
 inline constexpr bool subspace_available = laws::HasLinearBranch<Law>&& SparseLinearSolver<Linear>;
 
-/// Throws input_error naming solver.method when the method is not available for Law and Linear.
-template <class Law, class Linear>
+/// Throws input_error naming solver.method when the method is not available for Law, Linear and
+/// the sweep order Sweep (Anderson mixing needs a serial order).
+template <class Law, class Linear, class Sweep>
 void require_method_available(const solver_parameters& params) {
   if (params.method == solver_method::subspace && !subspace_available<Law, Linear>)
     throw input_error("solver.method",
@@ -34,6 +38,10 @@ void require_method_available(const solver_parameters& params) {
                                   "configuration with a linear_solver (solver/linear_solver.hpp); law ") +
                           std::string(Law::name) + " in this configuration has " +
                           (laws::HasLinearBranch<Law> ? "no linear_solver" : "no branch()"));
+  if (params.method == solver_method::anderson && sweep::ParallelSweepOrder<Sweep>)
+    throw input_error("solver.method",
+                      "anderson mixes whole sweeps of one serial order; this configuration's sweep order is "
+                      "a parallel one (solver/sweep/partitioned.hpp): use nlgs with it");
 }
 
 /// The solver's state between steps: Gauss-Seidel's work arrays, the subspace step's and the
@@ -42,6 +50,7 @@ template <class Linear = no_linear_solver>
 struct contact_solver {
   nlgs_workspace nlgs;  ///< Gauss-Seidel's work arrays (checkpointed: the order, the settled velocities)
   subspace_workspace subspace;  ///< the subspace step's work arrays
+  anderson_workspace anderson;  ///< Anderson mixing's work arrays
   Linear linear;                ///< the sparse solver and its storage
 
   /// Solves the points listed in `active` by params.method; the arguments are nlgs_solve's.
@@ -56,7 +65,12 @@ struct contact_solver {
         return solve_by_subspace(rows, states, status, active, bodies, law, order, theta_h, time_step, params,
                                  impulse_floor, velocity_floor);
     } else {
-      require_method_available<Law, Linear>(params);
+      require_method_available<Law, Linear, Sweep>(params);
+    }
+    if constexpr (!sweep::ParallelSweepOrder<Sweep>) {
+      if (params.method == solver_method::anderson)
+        return anderson_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h,
+                                          time_step, params, impulse_floor, velocity_floor, nlgs, anderson);
     }
     return nlgs_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h, time_step,
                                   params, impulse_floor, velocity_floor, nlgs);

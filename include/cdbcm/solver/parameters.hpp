@@ -33,6 +33,9 @@ enum class solver_method : std::uint8_t {
   /// of the whole step on those branches (solver/subspace_solve.hpp): immune to mass ratios and
   /// to the one-contact-per-sweep propagation of Gauss-Seidel once the branches are right.
   subspace,
+  /// Gauss-Seidel sweeps mixed by Anderson acceleration over the last anderson_depth sweeps
+  /// (solver/anderson_acceleration.hpp): aimed at the smooth, bed-wide part of the error.
+  anderson,
 };
 
 /// Convergence of nonlinear Gauss-Seidel. The max test catches a newly created, under-resolved
@@ -47,6 +50,7 @@ struct solver_parameters {
   double relaxation = 1.0;     ///< R <- w R* + (1 - w) R_old, in (0, 1]
   solver_method method = solver_method::nlgs;  ///< Gauss-Seidel alone, or with subspace solves
   int subspace_interval = 10;                  ///< sweeps between two subspace solves (method subspace), >= 1
+  int anderson_depth = 5;                      ///< sweeps mixed by method anderson, >= 1
 
   /// Throws input_error naming the field (solver.tolerance, ...) of a value out of range.
   void validate() const {
@@ -57,6 +61,7 @@ struct solver_parameters {
     require_in_range("solver.check_every", check_every, 1, 1e9);
     require_in_range("solver.relaxation", relaxation, 1e-6, 1.0);
     require_in_range("solver.subspace_interval", subspace_interval, 1, 1e9);
+    require_in_range("solver.anderson_depth", anderson_depth, 1, 64);
   }
 };
 
