@@ -11,6 +11,14 @@
 // between two subspace solves, solver.anderson_depth=N the sweeps Anderson mixing combines. The last line
 // adds the distribution of sweeps per step (median, 90th and 99th percentiles, largest).
 //
+// Sweep orders compared on the same states: compare.sweeps=ORDER,ORDER,... (names of
+// numerics.sweep) solves every step of the run again on a copy of the simulation in each listed
+// order, from the same state and warm start, before the run's own step; the run itself continues in
+// numerics.sweep's order. The orders' trajectories would diverge within a few hundred steps (a
+// granular flow is chaotic), which makes whole runs in different orders compare different states.
+// The last lines then give, per order, the mean and 99th percentile of the sweeps, the steps at the
+// cap and the solve time per step.
+//
 // Saved states, so that solvers are compared from the same flowing bed: state.save=FILE writes the
 // state after the STEPS steps; state.load=FILE starts from it instead of settling (same PRESET and
 // D_CELL; the file keeps the solver settings it was written with, and the measured steps use
@@ -65,6 +73,7 @@ int main(int argc, char** argv) {
     if (steps <= 0) throw input_error("STEPS", std::string("must be a positive integer, got ") + argv[3]);
     int subspace_interval = 0, anderson_depth = 0;
     std::string save_path, load_path;
+    std::vector<std::string> compared;  // compare.sweeps
     for (int k = 4; k < argc; ++k) {
       const std::string arg = argv[k];
       const std::size_t eq = arg.find('=');
@@ -78,6 +87,14 @@ int main(int argc, char** argv) {
         subspace_interval = std::stoi(arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "solver.anderson_depth") {
         anderson_depth = std::stoi(arg.substr(eq + 1));
+      } else if (arg.substr(0, eq) == "compare.sweeps") {
+        std::string list = arg.substr(eq + 1);
+        for (std::size_t from = 0; from <= list.size();) {
+          const std::size_t comma = std::min(list.find(',', from), list.size());
+          compared.push_back(list.substr(from, comma - from));
+          (void)solver::sweep::parse_sweep_kind(compared.back(), "compare.sweeps");
+          from = comma + 1;
+        }
 
       } else if (!set_field(c, arg.substr(0, eq), arg.substr(eq + 1))) {
         throw input_error(arg.substr(0, eq), "no such field of the mill config");
@@ -109,6 +126,20 @@ int main(int argc, char** argv) {
       if (anderson_depth > 0) sp.anderson_depth = anderson_depth;
       sim.set_solver_parameters(sp);
     }
+    // Per compared order: sweeps per step, steps at the cap, solve time.
+    struct shadow_record {
+      solver::sweep::selectable order;
+      std::vector<int> sweeps;
+      long capped = 0;
+      double solve = 0;
+    };
+    std::vector<shadow_record> shadows;
+    for (const std::string& name : compared)
+      shadows.push_back({solver::sweep::selectable(solver::sweep::parse_sweep_kind(name, "compare.sweeps"),
+                                                   static_cast<std::uint32_t>(c.numerics.sweep_block)),
+                         {},
+                         0,
+                         0.0});
     std::vector<int> per_step;
     // At the steps that reach the cap: which of the two bounds failed, and by how much.
     std::vector<double> capped_mean, capped_max;
@@ -120,6 +151,14 @@ int main(int argc, char** argv) {
     long sweeps = 0, subspace = 0, unlocks = 0, resolves = 0, checks = 0, capped = 0;
     const auto t0 = clock::now();
     for (long s = 0; s < steps; ++s) {
+      for (shadow_record& shadow : shadows) {
+        auto copy = sim;
+        copy.set_sweep_order(shadow.order);
+        const step_report q = copy.step();
+        shadow.sweeps.push_back(q.solve.iterations);
+        shadow.capped += !q.solve.converged;
+        shadow.solve += q.solve_seconds;
+      }
       const step_report r = sim.step();
       if (r.broken_points > 0) sample.particles.update(sim);
       solve += r.solve_seconds;
@@ -184,6 +223,22 @@ int main(int argc, char** argv) {
           "e_mean %.3g and e_max %.3g times the tolerance\n",
           capped_mean.size(), static_cast<long>(above(capped_mean, 1.0)),
           static_cast<long>(above(capped_max, max_bound)), median(capped_mean), median(capped_max));
+    }
+    for (std::size_t k = 0; k < shadows.size(); ++k) {
+      std::vector<int>& v = shadows[k].sweeps;
+      double mean = 0;
+      for (const int x : v) mean += x;
+      mean /= static_cast<double>(v.size());
+      std::sort(v.begin(), v.end());
+      const auto q = [&](double f) {
+        return v[std::min(v.size() - 1, static_cast<std::size_t>(f * static_cast<double>(v.size())))];
+      };
+      std::printf(
+          "same states, order %s: sweeps per step mean %.1f, median %d, 99th percentile %d; steps at the cap "
+          "%ld of "
+          "%zu; solve %.5f s per step\n",
+          compared[k].c_str(), mean, q(0.5), q(0.99), shadows[k].capped, v.size(),
+          shadows[k].solve / static_cast<double>(v.size()));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cdbcm_mill_steps: %s\n", e.what());

@@ -132,6 +132,9 @@ if(CDBCM_BUILD_APPS)
   add_test(NAME mill/unknown_solver_rejected COMMAND cdbcm-mill --set numerics.solver=newton --build-only)
   set_tests_properties(mill/unknown_solver_rejected PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "numerics\\.solver.*\"nlgs\", \"subspace\" or \"anderson\", got \"newton\"")
+  add_test(NAME mill/unknown_sweep_rejected COMMAND cdbcm-mill --set numerics.sweep=random --build-only)
+  set_tests_properties(mill/unknown_sweep_rejected PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "numerics\\.sweep.*\"shuffled\", \"forward\", .*got \"random\"")
   add_test(NAME mill/out_of_range_rejected COMMAND cdbcm-mill --set material.alpha=1.5 --build-only)
   set_tests_properties(mill/out_of_range_rejected PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "material\\.alpha.*1\\.5")

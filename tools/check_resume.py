@@ -24,7 +24,10 @@ import cli_common  # tools/cli_common.py, beside this script
 
 ARGS = ["--preset", "demo", "--set", "drum.revolutions=0.02", "--set", "output.samples=10",
         "--set", "output.checkpoint_interval=0.004", "--set", "numerics.time_step=5e-5",
-        "--set", "output.vtk_interval=0.005", "--set", "material.c_n=2e3"]
+        "--set", "output.vtk_interval=0.005", "--set", "material.c_n=2e3",
+        # the cell-level solve at the loose numerics (cheap); stop_rigid covers rigid fragments
+        "--set", "numerics.fragments=cells", "--set", "numerics.tolerance=1e-3",
+        "--set", "numerics.max_iterations=200"]
 STEPS = 277  # 0.02 revolutions of the demo drum at h = 5e-5 s
 SCENARIOS = ["reference", "stop", "sigint", "crash", "crash_in_write", "kill9", "mismatch", "stop_rigid"]
 RIGID = ["--set", "numerics.fragments=rigid"]  # the stop_rigid scenario: rigid fragments, own reference

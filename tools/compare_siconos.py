@@ -210,9 +210,9 @@ def main():
                         help="tolerance given to both solvers (default 1e-5)")
     parser.add_argument("--max-iterations", type=int, default=10000,
                         help="sweep cap given to both solvers (default 10000)")
-    parser.add_argument("--cdbcm-options", default="--sweep forward",
-                        help="further options for cdbcm-fc2d, one string (default: '--sweep forward', "
-                             "storage order like Siconos' NSGS)")
+    parser.add_argument("--cdbcm-options", default="",
+                        help="further options for cdbcm-fc2d, one string (default: none, cdbcm-fc2d's own "
+                             "defaults: storage order like Siconos' NSGS)")
     parser.add_argument("--json", metavar="PATH", help="write the results to PATH")
     parser.add_argument("--keep-converted", metavar="DIR",
                         help="write the 2x2-block copies of CSparse files to DIR and keep them")

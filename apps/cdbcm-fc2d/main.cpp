@@ -4,6 +4,7 @@
 // contact), so that an independent checker can verify them.
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -22,16 +23,18 @@
 #include "cdbcm/io/fc2d_reader.hpp"
 #include "cdbcm/solver/delassus_nlgs.hpp"
 #include "cdbcm/solver/natural_map_error.hpp"
-#include "cdbcm/solver/sweep/alternating.hpp"
-#include "cdbcm/solver/sweep/forward.hpp"
-#include "cdbcm/solver/sweep/shuffled.hpp"
+#include "cdbcm/solver/sweep/selectable.hpp"
 #include "common/cli.hpp"
 
 namespace {
 
 struct arguments {
   cdbcm::solver::delassus_nlgs_options options;
-  std::string sweep = "shuffled";
+  // Storage order by default, as Siconos' NSGS: on one recorded problem there is no drift of
+  // directional bias over time steps to break, and the shuffled order costs sweeps (1068 against 806
+  // on the 2020-contact file) and time (docs/performance.md, "Sweep orders").
+  std::string sweep = "forward";
+  std::uint32_t sweep_block = cdbcm::solver::sweep::block_shuffled::default_block;
   std::filesystem::path solution_out;
   std::vector<std::filesystem::path> files;
 };
@@ -60,9 +63,11 @@ std::optional<int> parse_arguments(int argc, char** argv, arguments& a) {
       ->check(CLI::Range(1, 1'000'000'000));
   app.add_option("--relaxation", a.options.relaxation, "over/under-relaxation omega, in (0, 2)")
       ->check(cli::open_interval(0, 2));
-  app.add_option("--sweep", a.sweep, "contact order in each sweep (shuffled: fixed seed)")
-      ->type_name("shuffled|forward|alternating")
-      ->check(CLI::IsMember({"shuffled", "forward", "alternating"}));
+  app.add_option("--sweep", a.sweep, "contact order in each sweep (the random ones: fixed seed)")
+      ->type_name("shuffled|forward|alternating|block_shuffled|shuffled_per_step")
+      ->check(CLI::IsMember({"shuffled", "forward", "alternating", "block_shuffled", "shuffled_per_step"}));
+  app.add_option("--sweep-block", a.sweep_block, "contacts per block of --sweep block_shuffled")
+      ->check(CLI::Range(1, 1'000'000'000));
   std::string update =
       a.options.update == cdbcm::solver::velocity_update::row_recompute ? "rows" : "incremental";
   app.add_option("--update", update, "rows: b_c from block row c; incremental: keep u = W r + q up to date")
@@ -95,9 +100,8 @@ std::optional<int> parse_arguments(int argc, char** argv, arguments& a) {
 
 cdbcm::solver::delassus_nlgs_result solve(const cdbcm::solver::delassus_problem& p, const arguments& a) {
   using namespace cdbcm::solver;
-  if (a.sweep == "forward") return solve_delassus_nlgs(p, a.options, sweep::forward{});
-  if (a.sweep == "alternating") return solve_delassus_nlgs(p, a.options, sweep::alternating{});
-  return solve_delassus_nlgs(p, a.options, sweep::shuffled{});
+  return solve_delassus_nlgs(p, a.options,
+                             sweep::selectable(sweep::parse_sweep_kind(a.sweep, "--sweep"), a.sweep_block));
 }
 
 void write_solution(const std::filesystem::path& path, const std::vector<cdbcm::laws::impulse2>& r) {

@@ -347,7 +347,7 @@ int main(int argc, char** argv) {
       manifest["builder_report"] = report_json(derived, rep);
       manifest["policies"] = {{"contact_law", std::string(mill::mill_simulation_config::contact_law::name)},
                               {"restitution", std::string(mill::mill_simulation_config::restitution::name)},
-                              {"sweep_order", std::string(mill::mill_simulation_config::sweep_order::name)},
+                              {"sweep_order", config.numerics.sweep},
                               {"tessellation", std::string(tessellation::voronoi::name)}};
       manifest["build"] = {{"compiler", __VERSION__},
 #ifdef NDEBUG

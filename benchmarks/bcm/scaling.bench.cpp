@@ -13,8 +13,9 @@
 // Measured steps: exactly 50 sweeps (min_iterations = max_iterations = check_every = 50).
 // BM_bcm_scaling/<N>/<order>: order 0 = sweep::shuffled (serial default), 1 = sweep::partitioned
 // with P = 2 on 2 OpenMP threads, 2 = sweep::forward (serial, storage order), 3 = partitioned
-// with P = 2 unshuffled on 2 threads. Counters are means per measured step: cells, contacts,
-// ms_per_step, ns_per_contact_step (wall time of step() / contacts),
+// with P = 2 unshuffled on 2 threads, 4 = sweep::block_shuffled (blocks of 16 points in storage
+// order, shuffled every sweep), 5 = sweep::shuffled_per_step (one permutation per step). Counters are means
+// per measured step: cells, contacts, ms_per_step, ns_per_contact_step (wall time of step() / contacts),
 // cpu_ns_per_contact_step (the same with the process CPU time, the sum over threads: the robust
 // figure for one thread on a loaded machine), ns_per_contact_iteration (solve wall time /
 // (active points * sweeps)), detection_ms, prepare_ms,
@@ -33,8 +34,10 @@
 #include "cdbcm/laws/bonded_cell.hpp"
 #include "cdbcm/simulation.hpp"
 #include "cdbcm/solver/detail/openmp.hpp"
+#include "cdbcm/solver/sweep/block_shuffled.hpp"
 #include "cdbcm/solver/sweep/forward.hpp"
 #include "cdbcm/solver/sweep/partitioned.hpp"
+#include "cdbcm/solver/sweep/shuffled_per_step.hpp"
 #include "cdbcm/tessellation/voronoi.hpp"
 #include "cdbcm_scenarios/drum_fill.hpp"
 
@@ -50,6 +53,12 @@ struct forward_config : shuffled_config {
   using sweep_order = cdbcm::solver::sweep::forward;
 };
 struct unshuffled_config : partitioned_config {};  // its own scene cache
+struct block_config : shuffled_config {
+  using sweep_order = cdbcm::solver::sweep::block_shuffled;
+};
+struct per_step_config : shuffled_config {
+  using sweep_order = cdbcm::solver::sweep::shuffled_per_step;
+};
 
 constexpr int sweeps = 50;
 
@@ -186,6 +195,12 @@ void BM_bcm_scaling(benchmark::State& state) {
   } else if (order == 2) {
     measure(state, cached<forward_config>(n, {}));
     state.SetLabel("forward, 1 thread, 50 sweeps");
+  } else if (order == 4) {
+    measure(state, cached<block_config>(n, {}));
+    state.SetLabel("block_shuffled 16, 1 thread, 50 sweeps");
+  } else if (order == 5) {
+    measure(state, cached<per_step_config>(n, {}));
+    state.SetLabel("shuffled_per_step, 1 thread, 50 sweeps");
   } else {
     const int before = cdbcm::solver::detail::max_threads();
 #if defined(_OPENMP)
@@ -205,7 +220,7 @@ void BM_bcm_scaling(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_bcm_scaling)
-    ->ArgsProduct({{70, 700, 7000}, {0, 1, 2, 3}})
+    ->ArgsProduct({{70, 700, 7000}, {0, 1, 2, 3, 4, 5}})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

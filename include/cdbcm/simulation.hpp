@@ -288,6 +288,10 @@ class simulation {
   const law_type& law() const { return law_; }
   /// The restitution rule instance.
   const restitution_type& restitution() const { return restitution_; }
+  /// The sweep order instance.
+  const sweep_type& sweep_order() const { return sweep_; }
+  /// Replaces the sweep order from the next step on (a study that solves one state in several orders).
+  void set_sweep_order(const sweep_type& order) { sweep_ = order; }
   /// The fragments of glued cells and which are solved as rigid bodies (with fragments.mode = rigid).
   const solver::rigid_fragments<point_state>& fragments() const { return fragments_; }
 

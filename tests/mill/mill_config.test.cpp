@@ -203,6 +203,23 @@ TEST_CASE("demo: small drum at the paper's Froude number, tens of pentagons, a f
   CHECK(c.numerics.time_step == 5e-5);
   CHECK(c.material.d_cell == 5e-4);
   CHECK(d.filling_degree < 1);
+  // The converged solve (a looser one breaks several times fewer interfaces), made affordable by
+  // rigid fragments.
+  CHECK(c.numerics.tolerance == 1e-4);
+  CHECK(c.numerics.max_iterations == 1000);
+  CHECK(c.numerics.fragments == "rigid");
+  CHECK(c.numerics.sweep == "shuffled");
+}
+
+TEST_CASE("numerics.sweep names one of the shipped orders") {
+  mill_config c;
+  for (const auto name : cdbcm::solver::sweep::sweep_kind_names) {
+    c.numerics.sweep = std::string(name);
+    CHECK_NOTHROW(c.validate());
+  }
+  c.numerics.sweep = "partitioned";  // a compile-time choice, not a run-time one
+  CHECK(field_of_error(c) == "numerics.sweep");
+  CHECK(contains(validation_error(c), "got \"partitioned\""));
 }
 
 TEST_CASE("unknown preset names the known ones") {
@@ -225,8 +242,9 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 33);
-  CHECK(keys.size() == 33);
+  CHECK(count == 35);
+  CHECK(keys.size() == 35);
+  CHECK(keys.count("numerics.sweep") == 1);
   CHECK(keys.count(".seed") == 1);
 }
 
@@ -284,6 +302,9 @@ TEST_CASE("integer fields out of range") {
   c = {};
   c.numerics.max_iterations = 0;
   CHECK(field_of_error(c) == "numerics.max_iterations");
+  c = {};
+  c.numerics.sweep_block = 0;
+  CHECK(field_of_error(c) == "numerics.sweep_block");
   c = {};
   c.output.samples = 0;
   CHECK(field_of_error(c) == "output.samples");

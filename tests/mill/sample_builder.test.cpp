@@ -150,6 +150,11 @@ TEST_CASE("build_sample_with runs the mill with a law and restitution rule of th
   law.c_n = 3.5e6;
   restitution::weighted_mean rule;
   rule.e_n = 0.25;
+  // The configuration's order is compiled in: numerics.sweep must name it, or the build is refused
+  // before any work.
+  CHECK_THROWS_WITH_AS(mill::build_sample_with<alternating_mill>(c, law, rule, {}, false),
+                       doctest::Contains("numerics.sweep"), input_error);
+  c.numerics.sweep = "alternating";
   const auto s = mill::build_sample_with<alternating_mill>(c, law, rule, {}, false);
   CHECK(s.sim.law().c_n == 3.5e6);
   CHECK(s.sim.restitution().e_n == 0.25);

@@ -75,23 +75,38 @@ pile_statistics settling_pile(std::uint64_t seed) {
   return s;
 }
 
-/// The demo mill's first 300 steps (3 ms, drum turning) after building and settling its sample.
+/// The demo mill's first 300 steps (15 ms, drum turning) after building and settling its sample.
 struct demo_statistics {
   std::uint32_t cells = 0;
   double frictional_points = 0;  ///< contact points that are not bonds, per step
   double deepest = 0;            ///< largest overlap of a frictional point (m)
   double bond_points = 0;        ///< bonded points per step
+  double locked = 0;             ///< fragments solved as rigid bodies, per step (0 at the cell level)
+  double sweeps = 0;             ///< solver sweeps per step
 };
 
-demo_statistics demo_first_steps(std::uint64_t seed) {
+/// How the demo's contact problem is solved in demo_first_steps.
+enum class demo_solve {
+  cells_loose,  ///< the cell-level solve at tolerance 1e-3, cap 200 (the preset's before 2026-12-19)
+  preset,       ///< the preset's own: rigid fragments at tolerance 1e-4, cap 1000
+};
+
+demo_statistics demo_first_steps(std::uint64_t seed, demo_solve solve) {
   mill::mill_config c = mill::preset("demo");
   c.seed = seed;
+  if (solve == demo_solve::cells_loose) {
+    c.numerics.tolerance = 1e-3;
+    c.numerics.max_iterations = 200;
+    c.numerics.fragments = "cells";
+  }
   auto sample = mill::build_sample(c);
   demo_statistics s;
   s.cells = sample.report.cells;
   const int steps = 300;
   for (int k = 0; k < steps; ++k) {
-    sample.sim.step();
+    const step_report r = sample.sim.step();
+    s.locked += static_cast<double>(r.fragments.locked) / steps;
+    s.sweeps += static_cast<double>(r.solve.iterations) / steps;
     const auto rows = sample.sim.contacts();
     const auto infos = sample.sim.contact_infos();
     for (std::size_t a = 0; a < rows.size(); ++a) {
@@ -134,7 +149,7 @@ TEST_SUITE("physics/build_independence") {
   }
 
   TEST_CASE("build independence: the demo mill's first steps see the same contacts") {
-    const demo_statistics s = demo_first_steps(1);
+    const demo_statistics s = demo_first_steps(1, demo_solve::cells_loose);
     MESSAGE("cells " << s.cells << ", frictional points " << s.frictional_points << ", bond points "
                      << s.bond_points << ", deepest overlap " << s.deepest << " m");
     // Seeds 1-6 on the default build: cells 716-723 (standard deviation 0.4 %), frictional points
@@ -146,6 +161,27 @@ TEST_SUITE("physics/build_independence") {
     CHECK(s.frictional_points == doctest::Approx(434.65).epsilon(0.19));
     CHECK(s.bond_points == doctest::Approx(2984).epsilon(0.025));
     CHECK(s.deepest < 1.25e-4);  // a quarter of d_cell = 0.5 mm
+  }
+
+  TEST_CASE("build independence: the demo mill's first steps with rigid fragments") {
+    // The preset's own solve: intact fragments locked as rigid bodies, their bonds checked after
+    // each solve (a decision that a build could tip: a check that fails unlocks the fragment).
+    const demo_statistics s = demo_first_steps(1, demo_solve::preset);
+    MESSAGE("frictional points " << s.frictional_points << ", bond points " << s.bond_points
+                                 << ", locked fragments " << s.locked << ", sweeps " << s.sweeps
+                                 << ", deepest overlap " << s.deepest << " m");
+    // Seeds 1-6 on the default build: frictional points per step 419.5-516.5 (mean 462.5, standard
+    // deviation 32, 6.9 %), bond points 2952-3008 (standard deviation 0.75 %), locked fragments per
+    // step 48.8-51.8 of 50-52, deepest overlap 2.6e-6 to 8.4e-6 m. Seed 1 gives 449.9 frictional
+    // and 3008.1 bond points and 49.02 locked fragments; the tolerances are three standard
+    // deviations of the seed scatter. (The sweeps per step, 49-768 over the seeds, scatter too
+    // much to test.)
+    CHECK(s.cells == doctest::Approx(723).epsilon(0.015));
+    CHECK(s.frictional_points == doctest::Approx(449.9).epsilon(0.21));
+    CHECK(s.bond_points == doctest::Approx(3008.1).epsilon(0.025));
+    // A build whose checks failed spuriously would unlock fragments and solve them cell by cell.
+    CHECK(s.locked > 45);
+    CHECK(s.deepest < 5e-5);  // a tenth of d_cell, six times the deepest of the seeds
   }
 
   TEST_CASE("build independence: the crushing peak force is the same") {
@@ -167,13 +203,16 @@ TEST_SUITE("physics/build_independence") {
   TEST_CASE("build independence: seed scatter of the statistics" * doctest::skip()) {
     for (std::uint64_t seed = 1; seed <= 6; ++seed) {
       const pile_statistics p = settling_pile(seed);
-      const demo_statistics d = demo_first_steps(seed);
+      const demo_statistics d = demo_first_steps(seed, demo_solve::cells_loose);
+      const demo_statistics r = demo_first_steps(seed, demo_solve::preset);
       const auto disk = crush(32, seed), pentagon = crush(5, seed);
       std::printf(
           "seed %llu: pile contacts %.1f height %.5e deepest %.3e kinetic %.2e | demo cells %u "
-          "frictional %.1f bonds %.1f deepest %.3e | crushing peak 32-gon %.2f pentagon %.2f\n",
+          "frictional %.1f bonds %.1f deepest %.3e | rigid frictional %.1f bonds %.1f deepest %.3e "
+          "locked %.2f sweeps %.1f | crushing peak 32-gon %.2f pentagon %.2f\n",
           static_cast<unsigned long long>(seed), p.contacts, p.mean_height, p.deepest, p.kinetic_ratio,
-          d.cells, d.frictional_points, d.bond_points, d.deepest, disk.peak_force, pentagon.peak_force);
+          d.cells, d.frictional_points, d.bond_points, d.deepest, r.frictional_points, r.bond_points,
+          r.deepest, r.locked, r.sweeps, disk.peak_force, pentagon.peak_force);
     }
   }
 }

@@ -24,6 +24,7 @@
 #include <type_traits>
 
 #include "cdbcm/error.hpp"
+#include "cdbcm/solver/sweep/selectable.hpp"
 
 namespace cdbcm::mill {
 
@@ -123,6 +124,13 @@ struct numerics_config {
   /// branches they found; solver/subspace_solve.hpp) or "anderson" (Gauss-Seidel sweeps mixed by
   /// Anderson acceleration over the last 5; solver/anderson_acceleration.hpp).
   std::string solver = "nlgs";
+  /// The order in which Gauss-Seidel visits the points in each sweep, one of
+  /// solver::sweep::sweep_kind_names (solver/sweep/selectable.hpp): "shuffled" (the paper-run
+  /// default, a fresh random permutation every sweep), "forward", "alternating", "block_shuffled"
+  /// (blocks of sweep_block points in storage order, shuffled every sweep) or "shuffled_per_step"
+  /// (one random permutation per step).
+  std::string sweep = "shuffled";
+  int sweep_block = 16;  ///< points per block of the "block_shuffled" order
   /// Memberwise comparison.
   bool operator==(const numerics_config&) const = default;
 };
@@ -192,6 +200,8 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "verlet_skin", c.numerics.verlet_skin);
   visit("numerics", "fragments", c.numerics.fragments);
   visit("numerics", "solver", c.numerics.solver);
+  visit("numerics", "sweep", c.numerics.sweep);
+  visit("numerics", "sweep_block", c.numerics.sweep_block);
   visit("output", "samples", c.output.samples);
   visit("output", "vtk_interval", c.output.vtk_interval);
   visit("output", "checkpoint_interval", c.output.checkpoint_interval);
@@ -392,6 +402,8 @@ inline void mill_config::validate() const {
   if (numerics.solver != "nlgs" && numerics.solver != "subspace" && numerics.solver != "anderson")
     throw input_error("numerics.solver",
                       "must be \"nlgs\", \"subspace\" or \"anderson\", got \"" + numerics.solver + "\"");
+  (void)solver::sweep::parse_sweep_kind(numerics.sweep, "numerics.sweep");
+  detail::check_int("numerics.sweep_block", numerics.sweep_block, 1, 1000000000);
 
   detail::check_int("output.samples", output.samples, 1, 1000000000);
   check_non_negative("output.vtk_interval", output.vtk_interval, "s");
@@ -473,9 +485,12 @@ inline mill_config ball_number_case(int count) {
 /// A small case that shows breakage within minutes on two cores. The drum is a third of the
 /// paper's; the rpm is scaled by sqrt(R_paper / R) to keep the paper's Froude number, so the
 /// charge moves in the same regime. About 50 pentagons of the paper's sizes and six 10 mm balls
-/// of the paper's density (D_b / \<d0\> = 4, like ball_size_10mm). The time step (five times the
-/// paper-run default, h v stays below 0.03 d_cell), the looser tolerance and the 200-sweep cap are
-/// chosen for speed, not accuracy: 2 revolutions take about a minute.
+/// of the paper's density (D_b / \<d0\> = 4, like ball_size_10mm). The time step is five times the
+/// paper-run default (h v stays below 0.03 d_cell) and chosen for speed. The tolerance and the cap
+/// are the paper-run defaults (1e-4, 1000 sweeps): a looser solve breaks several times fewer
+/// interfaces (docs/validation.md). Intact fragments are solved as rigid bodies with their bonds
+/// checked exactly (numerics.fragments = "rigid"), which makes the converged solve affordable: 2
+/// revolutions take about a minute and a half on one core, and particles split.
 inline mill_config demo_case() {
   mill_config c;
   const mill_config paper;
@@ -489,8 +504,9 @@ inline mill_config demo_case() {
   c.balls.count = 6;
   c.material.d_cell = 5e-4;
   c.numerics.time_step = 5e-5;
-  c.numerics.tolerance = 1e-3;
-  c.numerics.max_iterations = 200;
+  c.numerics.tolerance = 1e-4;
+  c.numerics.max_iterations = 1000;
+  c.numerics.fragments = "rigid";
   c.output.samples = 200;
   c.output.vtk_interval = 0.05;
   c.output.checkpoint_interval = 0;

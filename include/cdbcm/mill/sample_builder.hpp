@@ -16,6 +16,7 @@
 #include <functional>
 #include <numbers>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "cdbcm/bcm/particle_set.hpp"
@@ -28,16 +29,19 @@
 #include "cdbcm/random.hpp"
 #include "cdbcm/simulation.hpp"
 #include "cdbcm/solver/sparse_least_squares.hpp"
+#include "cdbcm/solver/sweep/selectable.hpp"
 #include "cdbcm/tessellation/concepts.hpp"
 #include "cdbcm/tessellation/voronoi.hpp"
 
 namespace cdbcm::mill {
 
 /// The simulator of the mill: the paper's BCM law (cells) with Coulomb friction afterwards and
-/// between all bodies, the weighted-mean restitution rule, shuffled sweeps.
+/// between all bodies, the weighted-mean restitution rule, the sweep order numerics.sweep names
+/// (shuffled sweeps by default).
 struct mill_simulation_config : default_config {
   using contact_law = laws::bonded_cell<>;             ///< cohesive cells, Coulomb friction once broken
   using linear_solver = solver::sparse_least_squares;  ///< for numerics.solver = "subspace"
+  using sweep_order = solver::sweep::selectable;       ///< chosen at run time by numerics.sweep
 };
 
 /// What the builder made (the quantities a user checks before a long run).
@@ -101,6 +105,24 @@ inline simulation_parameters run_parameters(const mill_config& c) {
   return p;
 }
 
+/// The run's sweep order from numerics.sweep: a configuration whose sweep order is the run-time
+/// selectable one gets the named order; any other configuration has its order compiled in, and
+/// numerics.sweep must name it (input_error otherwise, before any work).
+template <SimulatorConfig C>
+typename C::sweep_order run_sweep_order(const mill_config& c) {
+  using order = typename C::sweep_order;
+  if constexpr (std::is_same_v<order, solver::sweep::selectable>) {
+    return order(solver::sweep::parse_sweep_kind(c.numerics.sweep, "numerics.sweep"),
+                 static_cast<std::uint32_t>(c.numerics.sweep_block));
+  } else {
+    if (c.numerics.sweep != order::name)
+      throw input_error("numerics.sweep", "this configuration's sweep order is compiled in (\"" +
+                                              std::string(order::name) + "\"), got \"" + c.numerics.sweep +
+                                              "\"");
+    return order{};
+  }
+}
+
 inline laws::bonded_cell<> run_law(const mill_config& c) {
   laws::bonded_cell<> law;
   law.c_n = c.material.c_n;
@@ -141,6 +163,7 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
   c.validate();
   law.validate();
   restitution.validate();
+  (void)run_sweep_order<C>(c);  // a compiled-in order that numerics.sweep does not name: before any work
   const mill_derived d = derive(c);
   const double radius = 0.5 * c.drum.diameter;
   rng g(derive_seed(c.seed, 1));
@@ -258,7 +281,7 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
   }
 
   // 3. Tessellate in place and start the drum.
-  mill_sample<C> out{simulation<C>(run_parameters(c), law, restitution), {}, {}, {}};
+  mill_sample<C> out{simulation<C>(run_parameters(c), law, restitution, run_sweep_order<C>(c)), {}, {}, {}};
   out.sim.add_drum(body::drum_wall{{0, 0}, radius, d.omega, 0});
   const tessellation::voronoi generator{c.material.d_cell, c.material.alpha};
   const auto& bodies = settle.bodies();

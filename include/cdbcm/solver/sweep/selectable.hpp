@@ -1,0 +1,118 @@
+#pragma once
+// A sweep order chosen at run time among the shipped serial orders, so that a program (cdbcm-mill's
+// numerics.sweep) or a study compares orders by changing one setting instead of one type. Each
+// choice delegates to the order it names: `selectable(sweep_kind::shuffled)` gives bitwise the
+// permutations of `shuffled`. The partitioned parallel order stays a compile-time choice
+// (solver/sweep/partitioned.hpp): the solver dispatches on ParallelSweepOrder at compile time.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "cdbcm/error.hpp"
+#include "cdbcm/solver/sweep/alternating.hpp"
+#include "cdbcm/solver/sweep/block_shuffled.hpp"
+#include "cdbcm/solver/sweep/concepts.hpp"
+#include "cdbcm/solver/sweep/forward.hpp"
+#include "cdbcm/solver/sweep/shuffled.hpp"
+#include "cdbcm/solver/sweep/shuffled_per_step.hpp"
+
+namespace cdbcm::solver::sweep {
+
+/// The serial orders a selectable order can be.
+enum class sweep_kind : std::uint8_t {
+  shuffled,           ///< a fresh random permutation every sweep (sweep/shuffled.hpp), the default
+  forward,            ///< storage order (sweep/forward.hpp)
+  alternating,        ///< storage order forward, then backward (sweep/alternating.hpp)
+  block_shuffled,     ///< blocks of storage order, shuffled every sweep (sweep/block_shuffled.hpp)
+  shuffled_per_step,  ///< one random permutation per solve (sweep/shuffled_per_step.hpp)
+};
+
+/// The names of the kinds, in the enum's order (what cdbcm-mill's numerics.sweep accepts).
+inline constexpr std::array<std::string_view, 5> sweep_kind_names = {
+    shuffled::name, forward::name, alternating::name, block_shuffled::name, shuffled_per_step::name};
+
+/// The name of a kind.
+inline std::string_view to_string(sweep_kind k) {
+  return sweep_kind_names[static_cast<std::size_t>(k)];
+}
+
+/// The kind named `text`; throws input_error(field, ...) listing the names otherwise.
+inline sweep_kind parse_sweep_kind(std::string_view text, const std::string& field = "sweep") {
+  for (std::size_t k = 0; k < sweep_kind_names.size(); ++k)
+    if (text == sweep_kind_names[k]) return static_cast<sweep_kind>(k);
+  std::string known;
+  for (const auto n : sweep_kind_names) known += (known.empty() ? "\"" : ", \"") + std::string(n) + "\"";
+  throw input_error(field, "must be one of " + known + ", got \"" + std::string(text) + "\"");
+}
+
+/// One of the shipped serial orders, chosen at run time (models SweepOrder).
+class selectable {
+ public:
+  /// Requirement (2) of SweepOrder; kind() says which order it is.
+  static constexpr std::string_view name = "selectable";
+
+  /// The shuffled default.
+  selectable() = default;
+  /// The order of kind k; `block` is block_shuffled's points per block (ignored by the others).
+  explicit selectable(sweep_kind k, std::uint32_t block = block_shuffled::default_block)
+      : kind_(k), blocks_(block) {}
+
+  /// Which order this is.
+  [[nodiscard]] sweep_kind kind() const { return kind_; }
+
+  /// Requirement (3), delegated.
+  void begin_step(std::uint64_t seed) {
+    switch (kind_) {
+      case sweep_kind::shuffled:
+        shuffled_.begin_step(seed);
+        break;
+      case sweep_kind::forward:
+        forward_.begin_step(seed);
+        break;
+      case sweep_kind::alternating:
+        alternating_.begin_step(seed);
+        break;
+      case sweep_kind::block_shuffled:
+        blocks_.begin_step(seed);
+        break;
+      case sweep_kind::shuffled_per_step:
+        per_step_.begin_step(seed);
+        break;
+    }
+  }
+
+  /// Requirement (4), delegated (one switch per sweep, not per point).
+  void arrange(std::span<std::uint32_t> indices, int sweep) {
+    switch (kind_) {
+      case sweep_kind::shuffled:
+        shuffled_.arrange(indices, sweep);
+        break;
+      case sweep_kind::forward:
+        forward_.arrange(indices, sweep);
+        break;
+      case sweep_kind::alternating:
+        alternating_.arrange(indices, sweep);
+        break;
+      case sweep_kind::block_shuffled:
+        blocks_.arrange(indices, sweep);
+        break;
+      case sweep_kind::shuffled_per_step:
+        per_step_.arrange(indices, sweep);
+        break;
+    }
+  }
+
+ private:
+  sweep_kind kind_ = sweep_kind::shuffled;
+  shuffled shuffled_;
+  forward forward_;
+  alternating alternating_;
+  block_shuffled blocks_;
+  shuffled_per_step per_step_;
+};
+
+static_assert(SweepOrder<selectable>);
+
+}  // namespace cdbcm::solver::sweep
