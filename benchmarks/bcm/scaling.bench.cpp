@@ -11,10 +11,14 @@
 //      particle_set::add_particle into a simulation<> with laws::bonded_cell<> (the packing's
 //      law, h = 1e-5 s), 2 warm-up steps of 20 sweeps.
 // Measured steps: exactly 50 sweeps (min_iterations = max_iterations = check_every = 50).
+// swept_points counts the points in the sweep (with rigid fragments, the reduced problem's),
+// locked_fragments the fragments solved as one body.
 // BM_bcm_scaling/<N>/<order>: order 0 = sweep::shuffled (serial default), 1 = sweep::partitioned
 // with P = 2 on 2 OpenMP threads, 2 = sweep::forward (serial, storage order), 3 = partitioned
 // with P = 2 unshuffled on 2 threads, 4 = sweep::block_shuffled (blocks of 16 points in storage
-// order, shuffled every sweep), 5 = sweep::shuffled_per_step (one permutation per step). Counters are means
+// order, shuffled every sweep), 5 = sweep::shuffled_per_step (one permutation per step), 6 =
+// sweep::shuffled with rigid fragments (fragments.mode = rigid: every intact particle one rigid
+// body, its bonds checked after the solve; the scene at rest keeps them all locked). Counters are means
 // per measured step: cells, contacts, ms_per_step, ns_per_contact_step (wall time of step() / contacts),
 // cpu_ns_per_contact_step (the same with the process CPU time, the sum over threads: the robust
 // figure for one thread on a loaded machine), ns_per_contact_iteration (solve wall time /
@@ -28,6 +32,7 @@
 #include <ctime>
 #include <map>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "cdbcm/bcm/particle_set.hpp"
@@ -59,6 +64,7 @@ struct block_config : shuffled_config {
 struct per_step_config : shuffled_config {
   using sweep_order = cdbcm::solver::sweep::shuffled_per_step;
 };
+struct rigid_config : shuffled_config {};  // its own scene cache, built with rigid fragments
 
 constexpr int sweeps = 50;
 
@@ -121,12 +127,20 @@ rigid_bed settle(int n) {
   return bed;
 }
 
+// The parameters of a scene: rigid_config's with rigid fragments.
+template <class Config>
+cdbcm::simulation_parameters with_fragments(cdbcm::simulation_parameters p) {
+  if constexpr (std::is_same_v<Config, rigid_config>) p.fragments.mode = cdbcm::solver::fragment_mode::rigid;
+  return p;
+}
+
 template <class Config>
 struct scene {
   cdbcm::simulation<Config> sim;
   cdbcm::bcm::particle_set particles;
   double setup_seconds = 0;
-  explicit scene(typename Config::sweep_order order) : sim(bcm_parameters(20), bcm_law(), {}, order) {}
+  explicit scene(typename Config::sweep_order order)
+      : sim(with_fragments<Config>(bcm_parameters(20)), bcm_law(), {}, order) {}
 };
 
 template <class Config>
@@ -158,6 +172,8 @@ scene<Config>& cached(int n, typename Config::sweep_order order) {
 template <class Config>
 void measure(benchmark::State& state, scene<Config>& s) {
   double wall = 0, cpu = 0, contacts = 0, visits = 0, solve = 0, detect = 0, prepare = 0, steps = 0;
+  double swept = 0,
+         locked = 0;  // points in the sweep (the reduced problem's with rigid fragments), locked fragments
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = process_cpu_seconds();
@@ -166,6 +182,8 @@ void measure(benchmark::State& state, scene<Config>& s) {
     cpu += process_cpu_seconds() - c0;
     contacts += r.contacts;
     visits += double(r.solve.active_points) * r.solve.iterations;
+    swept += r.solve.active_points;
+    locked += r.fragments.locked;
     solve += r.solve_seconds;
     detect += r.detection_seconds;
     prepare += r.prepare_seconds;
@@ -174,6 +192,8 @@ void measure(benchmark::State& state, scene<Config>& s) {
   }
   state.counters["cells"] = static_cast<double>(s.sim.bodies().size());
   state.counters["contacts"] = contacts / steps;
+  state.counters["swept_points"] = swept / steps;
+  state.counters["locked_fragments"] = locked / steps;
   state.counters["ms_per_step"] = 1e3 * wall / steps;
   state.counters["ns_per_contact_step"] = 1e9 * wall / contacts;
   state.counters["cpu_ns_per_contact_step"] = 1e9 * cpu / contacts;  // all threads' CPU time
@@ -201,6 +221,9 @@ void BM_bcm_scaling(benchmark::State& state) {
   } else if (order == 5) {
     measure(state, cached<per_step_config>(n, {}));
     state.SetLabel("shuffled_per_step, 1 thread, 50 sweeps");
+  } else if (order == 6) {
+    measure(state, cached<rigid_config>(n, {}));
+    state.SetLabel("shuffled, rigid fragments, 1 thread, 50 sweeps");
   } else {
     const int before = cdbcm::solver::detail::max_threads();
 #if defined(_OPENMP)
@@ -220,7 +243,7 @@ void BM_bcm_scaling(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_bcm_scaling)
-    ->ArgsProduct({{70, 700, 7000}, {0, 1, 2, 3, 4, 5}})
+    ->ArgsProduct({{70, 700, 7000}, {0, 1, 2, 3, 4, 5, 6}})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
