@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
                 sim.bodies().size(), sim.bond_count(),
                 std::chrono::duration<double>(clock::now() - t_build).count());
     std::fflush(stdout);
-    double solve = 0, detection = 0, prepare = 0, check = 0, reduce = 0;
+    double solve = 0, detection = 0, prepare = 0, check = 0, reduce = 0, reduced_points = 0, points = 0;
     long sweeps = 0, subspace = 0, unlocks = 0, resolves = 0, checks = 0, capped = 0;
     const auto t0 = clock::now();
     for (long s = 0; s < steps; ++s) {
@@ -179,6 +179,8 @@ int main(int argc, char** argv) {
         capped_max.push_back(r.solve.max_change / c.numerics.tolerance);
       }
       unlocks += r.fragments.unlocks;
+      reduced_points += r.fragments.reduced_points;
+      points += r.solve.active_points;
       resolves += r.fragments.resolves;
       checks += r.fragments.checks;
     }
@@ -202,6 +204,8 @@ int main(int argc, char** argv) {
       io::write_file_atomically(save_path, [&](std::ostream& os) { out.finish(os); });
       std::printf("state at t = %.4f s written to %s\n", sim.time(), save_path.c_str());
     }
+    std::printf("points per step: %.0f, of them in the reduced sweep (rigid fragments) %.0f\n", per(points),
+                per(reduced_points));
     std::sort(per_step.begin(), per_step.end());
     const auto quantile = [&](double q) {
       return per_step[std::min(per_step.size() - 1,

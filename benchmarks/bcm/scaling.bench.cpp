@@ -181,8 +181,11 @@ void measure(benchmark::State& state, scene<Config>& s) {
     wall += seconds_since(t0);
     cpu += process_cpu_seconds() - c0;
     contacts += r.contacts;
-    visits += double(r.solve.active_points) * r.solve.iterations;
-    swept += r.solve.active_points;
+    // With rigid fragments the sweep visits the reduced problem's points only.
+    const double in_sweep =
+        r.fragments.reduced_points > 0 ? r.fragments.reduced_points : r.solve.active_points;
+    visits += in_sweep * r.solve.iterations;
+    swept += in_sweep;
     locked += r.fragments.locked;
     solve += r.solve_seconds;
     detect += r.detection_seconds;

@@ -74,16 +74,17 @@ struct fragment_parameters {
 
 /// What the rigid-fragment solve did in one step.
 struct fragment_report {
-  std::uint32_t locked = 0;        ///< fragments locked when the step ended
-  std::uint32_t locked_cells = 0;  ///< cells in them
-  std::uint32_t checks = 0;        ///< minimum-norm checks of locked fragments
-  std::uint32_t exact_checks = 0;  ///< fragments that needed the feasibility solve
-  std::uint32_t exact_sweeps = 0;  ///< sweeps of those solves
-  std::uint32_t unlocks = 0;       ///< fragments unlocked in this step
-  std::uint32_t relocks = 0;       ///< fragments locked at the start of this step
-  std::uint32_t resolves = 0;      ///< global solves after the first (because of unlocks)
-  double reduce_seconds = 0;       ///< building the reduced problems and writing back (s)
-  double check_seconds = 0;        ///< the internal checks (s)
+  std::uint32_t locked = 0;          ///< fragments locked when the step ended
+  std::uint32_t locked_cells = 0;    ///< cells in them
+  std::uint32_t checks = 0;          ///< minimum-norm checks of locked fragments
+  std::uint32_t exact_checks = 0;    ///< fragments that needed the feasibility solve
+  std::uint32_t exact_sweeps = 0;    ///< sweeps of those solves
+  std::uint32_t unlocks = 0;         ///< fragments unlocked in this step
+  std::uint32_t relocks = 0;         ///< fragments locked at the start of this step
+  std::uint32_t resolves = 0;        ///< global solves after the first (because of unlocks)
+  std::uint32_t reduced_points = 0;  ///< points in the last reduced sweep (0 when nothing was locked)
+  double reduce_seconds = 0;         ///< building the reduced problems and writing back (s)
+  double check_seconds = 0;          ///< the internal checks (s)
 };
 
 /// An interface with both points intact: it glues cells a and b. Its points are the glue points
@@ -247,6 +248,7 @@ class rigid_fragments {
         total.max_change = r.max_change;
         break;
       }
+      report.reduced_points = static_cast<std::uint32_t>(reduced_active_.size());
       const solve_report r = solver.template solve<Law, Sweep>(
           reduced_rows_, reduced_states_, reduced_status_, reduced_active_, reduced_velocities_, law, order,
           theta_h, time_step, params, impulse_floor, velocity_floor);
