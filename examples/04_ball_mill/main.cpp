@@ -61,7 +61,8 @@ void write_cells(const fs::path& file, const mill::mill_config& config, const mi
 int main(int argc, char** argv) {
   try {
     // 1. The config. The demo preset is a third of the paper's drum (5 cm, at the paper's Froude
-    // number), about 50 pentagons of 2-3 mm and six 10 mm balls, with numerics chosen for speed.
+    // number), about 50 pentagons of 2-3 mm and six 10 mm balls, solved at the paper-run tolerance
+    // with rigid fragments (an intact particle is one rigid body, its bonds checked after the solve).
     mill::mill_config config = mill::preset("demo");
     // The fields a study usually changes (here set to the demo's own values, except the run
     // length): the grinding media, the powder's strength and its cell size. Every field, with its
