@@ -18,9 +18,11 @@ struct problem {
   double w_tt, w_tn, w_nn, b_t, b_n, mu;
 };
 
-void BM_coulomb_local_solve(benchmark::State& state) {
+// n random problems, mu = 0.4: W diagonal in [0.5, 2], W_tn in [-0.3, 0.3], b_t in [-1, 1] and
+// b_n in [-1, 0.3], so that about a fifth are open and the rest stick or slide.
+std::vector<problem> random_problems(std::size_t n) {
   cdbcm::rng g(1);
-  std::vector<problem> problems(1024);
+  std::vector<problem> problems(n);
   for (auto& p : problems) {
     p.w_tt = g.uniform(0.5, 2);
     p.w_nn = g.uniform(0.5, 2);
@@ -29,6 +31,11 @@ void BM_coulomb_local_solve(benchmark::State& state) {
     p.b_n = g.uniform(-1, 0.3);
     p.mu = 0.4;
   }
+  return problems;
+}
+
+void BM_coulomb_local_solve(benchmark::State& state) {
+  const std::vector<problem> problems = random_problems(1024);
   std::size_t k = 0;
   for (auto _ : state) {
     const auto& p = problems[k++ & 1023];
@@ -41,27 +48,17 @@ BENCHMARK(BM_coulomb_local_solve);
 }  // namespace
 
 // The same solves visited in the order of a sweep: BM_coulomb_local_solve_order/<mode> runs sweeps
-// over 2000 random problems (a third open, the rest sticking or sliding), mode 0 in a fresh
-// shuffled permutation before every sweep (sweep::shuffled), 1 in one permutation kept
-// (sweep::shuffled_per_step), 2 in storage order. The data and the memory touched are the same in
-// the three modes; only the sequence of the solve's branch outcomes differs between sweeps, so the
-// difference between modes 0 and 1 is what the branch predictor cannot learn from a fresh order
-// (docs/performance.md, "Sweep orders"). Each solve feeds the next through b_t, as in a sweep where
-// points share bodies. Counter ns_per_visit excludes the arrange() calls (counted in
+// over 2000 problems of random_problems, mode 0 in a fresh shuffled permutation before every sweep
+// (sweep::shuffled), 1 in one permutation kept (sweep::shuffled_per_step), 2 in storage order. The data and
+// the memory touched are the same in the three modes; only the sequence of the solve's branch outcomes
+// differs between sweeps, so the difference between modes 0 and 1 is what the branch predictor cannot learn
+// from a fresh order (docs/performance.md, "Sweep orders"). Each solve feeds the next through b_t, as in a
+// sweep where points share bodies. Counter ns_per_visit excludes the arrange() calls (counted in
 // ns_arrange_per_visit).
 namespace {
 void BM_coulomb_local_solve_order(benchmark::State& state) {
   const int n = 2000;
-  cdbcm::rng g(5);
-  std::vector<problem> problems(n);
-  for (auto& p : problems) {
-    p.w_tt = g.uniform(1, 2);
-    p.w_nn = g.uniform(1, 2);
-    p.w_tn = g.uniform(-0.3, 0.3);
-    p.b_n = g.uniform(-1, 0.5);
-    p.b_t = g.uniform(-1, 1);
-    p.mu = 0.4;
-  }
+  const std::vector<problem> problems = random_problems(n);
   std::vector<std::uint32_t> order(n);
   std::iota(order.begin(), order.end(), 0u);
   cdbcm::solver::sweep::shuffled fresh;

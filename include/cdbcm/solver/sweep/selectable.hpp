@@ -64,47 +64,32 @@ class selectable {
 
   /// Requirement (3), delegated.
   void begin_step(std::uint64_t seed) {
-    switch (kind_) {
-      case sweep_kind::shuffled:
-        shuffled_.begin_step(seed);
-        break;
-      case sweep_kind::forward:
-        forward_.begin_step(seed);
-        break;
-      case sweep_kind::alternating:
-        alternating_.begin_step(seed);
-        break;
-      case sweep_kind::block_shuffled:
-        blocks_.begin_step(seed);
-        break;
-      case sweep_kind::shuffled_per_step:
-        per_step_.begin_step(seed);
-        break;
-    }
+    with_order([&](auto& order) { order.begin_step(seed); });
   }
 
   /// Requirement (4), delegated (one switch per sweep, not per point).
   void arrange(std::span<std::uint32_t> indices, int sweep) {
-    switch (kind_) {
-      case sweep_kind::shuffled:
-        shuffled_.arrange(indices, sweep);
-        break;
-      case sweep_kind::forward:
-        forward_.arrange(indices, sweep);
-        break;
-      case sweep_kind::alternating:
-        alternating_.arrange(indices, sweep);
-        break;
-      case sweep_kind::block_shuffled:
-        blocks_.arrange(indices, sweep);
-        break;
-      case sweep_kind::shuffled_per_step:
-        per_step_.arrange(indices, sweep);
-        break;
-    }
+    with_order([&](auto& order) { order.arrange(indices, sweep); });
   }
 
  private:
+  // Calls f with the order kind_ names.
+  template <class F>
+  void with_order(F&& f) {
+    switch (kind_) {
+      case sweep_kind::shuffled:
+        return f(shuffled_);
+      case sweep_kind::forward:
+        return f(forward_);
+      case sweep_kind::alternating:
+        return f(alternating_);
+      case sweep_kind::block_shuffled:
+        return f(blocks_);
+      case sweep_kind::shuffled_per_step:
+        return f(per_step_);
+    }
+  }
+
   sweep_kind kind_ = sweep_kind::shuffled;
   shuffled shuffled_;
   forward forward_;

@@ -6,32 +6,28 @@
 
 #include <cstdint>
 
-#include "cdbcm/random.hpp"
 #include "cdbcm/solver/sweep/concepts.hpp"
+#include "cdbcm/solver/sweep/shuffled.hpp"
 
 namespace cdbcm::solver::sweep {
 
 /// A fresh seeded random permutation at the first sweep of each solve, the same order for the
-/// others (models SweepOrder).
+/// others (models SweepOrder): `shuffled`'s permutation of the first sweep, kept.
 struct shuffled_per_step {
   /// Requirement (2) of SweepOrder.
   static constexpr std::string_view name = "shuffled_per_step";
 
   /// Requirement (3): the step's permutation comes from this seed.
-  void begin_step(std::uint64_t seed) { generator_.reseed(seed); }
+  void begin_step(std::uint64_t seed) { first_.begin_step(seed); }
 
-  /// Requirement (4): a Fisher-Yates shuffle at sweep 0; later sweeps keep the order, which the
-  /// solver leaves in `indices` between sweeps.
+  /// Requirement (4): shuffled's Fisher-Yates shuffle at sweep 0; later sweeps keep the order,
+  /// which the solver leaves in `indices` between sweeps.
   void arrange(std::span<std::uint32_t> indices, int sweep) {
-    if (sweep != 0) return;
-    for (std::size_t k = indices.size(); k > 1; --k) {
-      const std::uint32_t j = generator_.below(static_cast<std::uint32_t>(k));
-      std::swap(indices[k - 1], indices[j]);
-    }
+    if (sweep == 0) first_.arrange(indices, 0);
   }
 
  private:
-  rng generator_{0};
+  shuffled first_;
 };
 
 static_assert(SweepOrder<shuffled_per_step>);
