@@ -20,8 +20,10 @@ class block_shuffled {
  public:
   /// Requirement (2) of SweepOrder.
   static constexpr std::string_view name = "block_shuffled";
-  /// Points per block of the default: measured on the mill and the recorded problems
-  /// (docs/performance.md, "Sweep orders").
+  /// Points per block of the default: 16 consecutive rows are a few kB, enough for the prefetcher
+  /// to stream them, and 1/16 of the draws of a full shuffle. On the 1e5-cell packing it keeps most
+  /// of the storage order's locality (docs/performance.md, "Sweep orders"); larger blocks tend to
+  /// the forward order.
   static constexpr std::uint32_t default_block = 16;
 
   /// Blocks of default_block points.
