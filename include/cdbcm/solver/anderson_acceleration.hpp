@@ -81,101 +81,84 @@ inline bool solve_small(std::vector<double>& a, std::vector<double>& b, std::vec
 
 }  // namespace detail
 
-/// nlgs_solve with Anderson mixing of depth params.anderson_depth after every sweep but the last
-/// (the file comment). Serial sweep orders only: require_method_available refuses a parallel one
-/// before any step. Nothing is kept between steps, so a restarted run repeats the same bits.
-template <laws::ContactLaw Law, sweep::SweepOrder Sweep>
-solve_report anderson_solve(std::span<contact_row> rows, std::span<const typename Law::point_state> states,
-                            std::span<laws::contact_status> status, std::span<const std::uint32_t> active,
-                            std::span<body::body_velocity> bodies, const Law& law, Sweep& order,
-                            double theta_h, double time_step, const solver_parameters& params,
-                            double impulse_floor, double velocity_floor, nlgs_workspace& work,
-                            anderson_workspace& aa) {
-  solve_report report;
-  report.active_points = static_cast<std::uint32_t>(active.size());
-  if (active.empty()) return report;
-  const bool by_velocity = params.norm == convergence_norm::velocity_change;
-  if (by_velocity) work.settled.resize(rows.size());
-  const std::size_t n = active.size(), dim = 2 * n;
-  const int depth = params.anderson_depth;
-  const double n_active = static_cast<double>(n);
-  const detail::nlgs_pass<Law> pass{
-      rows,       states, status, bodies, law, work.settled.data(), theta_h, time_step, params.relaxation,
-      by_velocity};
-  const auto checked = [&](int sweep) {
-    return (sweep + 1) >= params.min_iterations &&
-           ((sweep + 1) % params.check_every == 0 || sweep + 1 == params.max_iterations);
-  };
+namespace detail {
 
-  // v_free from the warm-started velocities, and the weights.
-  aa.free.assign(bodies.begin(), bodies.end());
-  aa.weight.resize(dim);
-  for (std::size_t k = 0; k < n; ++k) {
-    const contact_row& c = rows[active[k]];
-    apply_impulse(c, aa.free[c.i], aa.free[c.j], -c.r_t, -c.r_n);
-    aa.weight[2 * k] = c.w_tt * c.w_tt;
-    aa.weight[2 * k + 1] = c.w_nn * c.w_nn;
+/// nlgs_solve's hooks for Anderson mixing (solver/nlgs.hpp, plain_sweeps): before each sweep the
+/// impulses it starts from are kept; after each sweep that did not converge, but the last, the new
+/// history column is added and the mixed impulses and velocities replace the sweep's.
+class anderson_mixing {
+ public:
+  /// One order for the whole step (the file comment).
+  static constexpr bool arrange_every_sweep = false;
+
+  /// The mixing of one solve over the points `active` of `rows`; `bodies` hold the warm-started
+  /// velocities, from which v_free is taken.
+  anderson_mixing(std::span<contact_row> rows, std::span<const std::uint32_t> active,
+                  std::span<body::body_velocity> bodies, const solver_parameters& params,
+                  anderson_workspace& aa)
+      : rows_(rows), active_(active), bodies_(bodies), params_(params), aa_(aa) {
+    // v_free from the warm-started velocities, and the weights.
+    const std::size_t n = active.size(), dim = 2 * n;
+    aa.free.assign(bodies.begin(), bodies.end());
+    aa.weight.resize(dim);
+    for (std::size_t k = 0; k < n; ++k) {
+      const contact_row& c = rows[active[k]];
+      apply_impulse(c, aa.free[c.i], aa.free[c.j], -c.r_t, -c.r_n);
+      aa.weight[2 * k] = c.w_tt * c.w_tt;
+      aa.weight[2 * k + 1] = c.w_nn * c.w_nn;
+    }
+    aa.x.resize(dim);
+    aa.g.resize(dim);
+    aa.g_last.resize(dim);
+    aa.f_last.resize(dim);
+    aa.dg.resize(dim * static_cast<std::size_t>(params.anderson_depth));
+    aa.df.resize(dim * static_cast<std::size_t>(params.anderson_depth));
+    aa.history_gram.assign(static_cast<std::size_t>(params.anderson_depth * params.anderson_depth), 0.0);
   }
-  aa.x.resize(dim);
-  aa.g.resize(dim);
-  aa.g_last.resize(dim);
-  aa.f_last.resize(dim);
-  aa.dg.resize(dim * static_cast<std::size_t>(depth));
-  aa.df.resize(dim * static_cast<std::size_t>(depth));
-  aa.history_gram.assign(static_cast<std::size_t>(depth * depth), 0.0);
-  int columns = 0, next = 0;  // history columns held, and the slot the next one goes to
-  bool have_last = false;
 
-  work.order.assign(active.begin(), active.end());
-  const std::span<std::uint32_t> sequence(work.order);
-  report.converged = false;
-  for (int sweep = 0; sweep < params.max_iterations; ++sweep) {
+  /// R_k, the impulses the sweep starts from.
+  void before_sweep(int /*sweep*/) {
+    for (std::size_t k = 0; k < active_.size(); ++k) {
+      aa_.x[2 * k] = rows_[active_[k]].r_t;
+      aa_.x[2 * k + 1] = rows_[active_[k]].r_n;
+    }
+  }
+
+  /// f_k = G(R_k) - R_k, the new history column, and (but after the last sweep) the mixing.
+  void after_sweep(int sweep) {
+    anderson_workspace& aa = aa_;
+    const std::size_t n = active_.size(), dim = 2 * n;
+    const int depth = params_.anderson_depth;
     for (std::size_t k = 0; k < n; ++k) {
-      aa.x[2 * k] = rows[active[k]].r_t;
-      aa.x[2 * k + 1] = rows[active[k]].r_n;
+      aa.g[2 * k] = rows_[active_[k]].r_t;
+      aa.g[2 * k + 1] = rows_[active_[k]].r_n;
     }
-    // One order for the whole step (file comment).
-    if (sweep == 0) order.arrange(sequence, 0);
-    const bool measure = checked(sweep) && (!by_velocity || sweep > 0);
-    const bool record = by_velocity && checked(sweep + 1);
-    const detail::sweep_sums sums = pass.template run<false>(sequence, measure, record);
-    report.iterations = sweep + 1;
-    if (measure && detail::residuals_converged(report, sums, by_velocity, n_active, params, impulse_floor,
-                                               velocity_floor)) {
-      report.converged = true;
-      break;
-    }
-    // f_k = G(R_k) - R_k, and the new history column.
-    for (std::size_t k = 0; k < n; ++k) {
-      aa.g[2 * k] = rows[active[k]].r_t;
-      aa.g[2 * k + 1] = rows[active[k]].r_n;
-    }
-    if (have_last) {
-      double* dgc = aa.dg.data() + static_cast<std::size_t>(next) * dim;
-      double* dfc = aa.df.data() + static_cast<std::size_t>(next) * dim;
+    if (have_last_) {
+      double* dgc = aa.dg.data() + static_cast<std::size_t>(next_) * dim;
+      double* dfc = aa.df.data() + static_cast<std::size_t>(next_) * dim;
       for (std::size_t q = 0; q < dim; ++q) {
         const double f = aa.g[q] - aa.x[q];
         dgc[q] = aa.g[q] - aa.g_last[q];
         dfc[q] = f - aa.f_last[q];
       }
-      columns = std::min(columns + 1, depth);
+      columns_ = std::min(columns_ + 1, depth);
       // The new column's row of dF^T D^2 dF (the others are unchanged).
-      for (int b = 0; b < columns; ++b) {
+      for (int b = 0; b < columns_; ++b) {
         const double* fb = aa.df.data() + static_cast<std::size_t>(b) * dim;
         double s = 0;
         for (std::size_t q = 0; q < dim; ++q) s += aa.weight[q] * dfc[q] * fb[q];
-        aa.history_gram[static_cast<std::size_t>(next * depth + b)] = s;
-        aa.history_gram[static_cast<std::size_t>(b * depth + next)] = s;
+        aa.history_gram[static_cast<std::size_t>(next_ * depth + b)] = s;
+        aa.history_gram[static_cast<std::size_t>(b * depth + next_)] = s;
       }
-      next = (next + 1) % depth;
+      next_ = (next_ + 1) % depth;
     }
     for (std::size_t q = 0; q < dim; ++q) aa.f_last[q] = aa.g[q] - aa.x[q];
     std::swap(aa.g, aa.g_last);  // g_last = G(R_k)
-    have_last = true;
-    if (sweep + 1 >= params.max_iterations || columns == 0) continue;
+    have_last_ = true;
+    if (sweep + 1 >= params_.max_iterations || columns_ == 0) return;
 
     // gamma from the weighted normal equations (dF^T D^2 dF + eps I) gamma = dF^T D^2 f.
-    const int m = columns;
+    const int m = columns_;
     aa.gram.resize(static_cast<std::size_t>(m * m));
     aa.rhs.resize(static_cast<std::size_t>(m));
     for (int a = 0; a < m; ++a) {
@@ -189,11 +172,11 @@ solve_report anderson_solve(std::span<contact_row> rows, std::span<const typenam
     }
     double trace = 0;
     for (int a = 0; a < m; ++a) trace += aa.gram[a * m + a];
-    if (!(trace > 0)) continue;
+    if (!(trace > 0)) return;
     for (int a = 0; a < m; ++a) aa.gram[a * m + a] += 1e-12 * trace;
-    if (!detail::solve_small(aa.gram, aa.rhs, aa.gamma, m)) continue;
+    if (!solve_small(aa.gram, aa.rhs, aa.gamma, m)) return;
     // R_{k+1} = G(R_k) - dG gamma, into the rows; v = v_free + M^-1 H R_{k+1}.
-    std::copy(aa.free.begin(), aa.free.end(), bodies.begin());
+    std::copy(aa.free.begin(), aa.free.end(), bodies_.begin());
     for (std::size_t k = 0; k < n; ++k) {
       double rt = aa.g_last[2 * k], rn = aa.g_last[2 * k + 1];
       for (int a = 0; a < m; ++a) {
@@ -201,13 +184,41 @@ solve_report anderson_solve(std::span<contact_row> rows, std::span<const typenam
         rt -= aa.gamma[a] * dgc[2 * k];
         rn -= aa.gamma[a] * dgc[2 * k + 1];
       }
-      contact_row& c = rows[active[k]];
+      contact_row& c = rows_[active_[k]];
       c.r_t = rt;
       c.r_n = rn;
-      apply_impulse(c, bodies[c.i], bodies[c.j], rt, rn);
+      apply_impulse(c, bodies_[c.i], bodies_[c.j], rt, rn);
     }
   }
-  return report;
+
+ private:
+  std::span<contact_row> rows_;
+  std::span<const std::uint32_t> active_;
+  std::span<body::body_velocity> bodies_;
+  const solver_parameters& params_;
+  anderson_workspace& aa_;
+  int columns_ = 0, next_ = 0;  // history columns held, and the slot the next one goes to
+  bool have_last_ = false;
+};
+
+}  // namespace detail
+
+/// nlgs_solve with Anderson mixing of depth params.anderson_depth after every sweep but the last
+/// (the file comment). Serial sweep orders only: require_method_available refuses a parallel one
+/// before any step. Nothing is kept between steps, so a restarted run repeats the same bits.
+template <laws::ContactLaw Law, sweep::SweepOrder Sweep>
+solve_report anderson_solve(std::span<contact_row> rows, std::span<const typename Law::point_state> states,
+                            std::span<laws::contact_status> status, std::span<const std::uint32_t> active,
+                            std::span<body::body_velocity> bodies, const Law& law, Sweep& order,
+                            double theta_h, double time_step, const solver_parameters& params,
+                            double impulse_floor, double velocity_floor, nlgs_workspace& work,
+                            anderson_workspace& aa) {
+  if (active.empty())
+    return nlgs_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h, time_step,
+                                  params, impulse_floor, velocity_floor, work);
+  return nlgs_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h, time_step, params,
+                                impulse_floor, velocity_floor, work,
+                                detail::anderson_mixing(rows, active, bodies, params, aa));
 }
 
 }  // namespace cdbcm::solver

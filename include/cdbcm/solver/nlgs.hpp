@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "cdbcm/laws/concepts.hpp"
@@ -152,17 +153,30 @@ struct nlgs_workspace {
   std::vector<detail::sweep_sums> part_sums;  ///< per part of a parallel sweep order
 };
 
+/// What a solver built on nlgs_solve's serial sweeps does around each sweep; this default does
+/// nothing (plain Gauss-Seidel). Anderson mixing (solver/anderson_acceleration.hpp) is another.
+struct plain_sweeps {
+  /// Whether the sweep order is arranged before every sweep (true) or before the first only.
+  static constexpr bool arrange_every_sweep = true;
+  /// Called before sweep number `sweep` (0-based).
+  void before_sweep(int /*sweep*/) {}
+  /// Called after sweep number `sweep` when it did not meet the tolerance.
+  void after_sweep(int /*sweep*/) {}
+};
+
 /// Sweeps the points listed in `active` (indices into rows) until convergence or the cap.
 /// Impulses in rows are the starting point (warm start) and must already be applied to the
 /// body velocities. `impulse_floor` (N s/m) is the smallest meaningful mean impulse (the weight
 /// impulse of the lightest body over one step) and `velocity_floor` (m/s) the smallest
-/// meaningful velocity change (gravity over one step).
-template <laws::ContactLaw Law, sweep::SweepOrder Sweep>
+/// meaningful velocity change (gravity over one step). `hooks` (plain_sweeps' interface) acts
+/// around each sweep of a serial order; a parallel order takes plain sweeps only.
+template <laws::ContactLaw Law, sweep::SweepOrder Sweep, class Hooks = plain_sweeps>
 solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename Law::point_state> states,
                         std::span<laws::contact_status> status, std::span<const std::uint32_t> active,
                         std::span<body::body_velocity> bodies, const Law& law, Sweep& order, double theta_h,
                         double time_step, const solver_parameters& params, double impulse_floor,
-                        double velocity_floor, nlgs_workspace& work) {
+                        double velocity_floor, nlgs_workspace& work, Hooks&& hooks = Hooks{}) {
+  using hooks_type = std::remove_cvref_t<Hooks>;
   solve_report report;
   report.active_points = static_cast<std::uint32_t>(active.size());
   if (active.empty()) return report;
@@ -182,6 +196,8 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
 
   report.converged = false;
   if constexpr (sweep::ParallelSweepOrder<Sweep>) {
+    static_assert(std::is_same_v<hooks_type, plain_sweeps>, "a parallel sweep order takes plain sweeps only");
+    (void)hooks;
     order.partition(rows, active, bodies);
     const std::uint32_t parts = order.parts();
     work.part_sums.resize(parts);
@@ -224,7 +240,8 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
     work.order.assign(active.begin(), active.end());
     const std::span<std::uint32_t> sequence(work.order);
     for (int sweep = 0; sweep < params.max_iterations; ++sweep) {
-      order.arrange(sequence, sweep);
+      hooks.before_sweep(sweep);
+      if (hooks_type::arrange_every_sweep || sweep == 0) order.arrange(sequence, sweep);
       const bool measure = checked(sweep) && (!by_velocity || sweep > 0);
       const bool record = by_velocity && checked(sweep + 1);
       const detail::sweep_sums sums = pass.template run<false>(sequence, measure, record);
@@ -234,6 +251,7 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
         report.converged = true;
         break;
       }
+      hooks.after_sweep(sweep);
     }
   }
   return report;
