@@ -172,11 +172,12 @@ TEST_SUITE("physics/build_independence") {
                                  << ", deepest overlap " << s.deepest << " m");
     // Seeds 1-6 on the default build: frictional points per step 419.5-516.5 (mean 462.5, standard
     // deviation 32, 6.9 %), bond points 2952-3008 (standard deviation 0.75 %), locked fragments per
-    // step 48.8-51.8 of 50-52, deepest overlap 2.6e-6 to 8.4e-6 m. Seed 1 gives 449.9 frictional
-    // and 3008.1 bond points and 49.02 locked fragments; the tolerances are three standard
-    // deviations of the seed scatter. (The sweeps per step, 49-768 over the seeds, scatter too
-    // much to test.)
-    CHECK(s.cells == doctest::Approx(723).epsilon(0.015));
+    // step 48.8-51.8 of 50-52, deepest overlap 2.6e-6 to 8.4e-6 m. Seed 1 gives 729 cells (the
+    // settling runs at the preset's tolerance, so the sample is not the first case's), 449.9
+    // frictional and 3008.1 bond points and 49.02 locked fragments; the tolerances are three
+    // standard deviations of the seed scatter. (The sweeps per step, 49-768 over the seeds, scatter
+    // too much to test.)
+    CHECK(s.cells == doctest::Approx(729).epsilon(0.015));
     CHECK(s.frictional_points == doctest::Approx(449.9).epsilon(0.21));
     CHECK(s.bond_points == doctest::Approx(3008.1).epsilon(0.025));
     // A build whose checks failed spuriously would unlock fragments and solve them cell by cell.
