@@ -20,3 +20,9 @@ if(TARGET cdbcm-mill)
   find_package(nlohmann_json 3 REQUIRED)
   target_link_libraries(cdbcm-mill PRIVATE nlohmann_json::nlohmann_json)
 endif()
+
+# numerics.sweep = "partitioned" sweeps the parts of the contact graph on OpenMP threads when OpenMP
+# is found (cdbcm::openmp); without it the same parts run one after the other, with the same bits.
+if(TARGET cdbcm-mill AND TARGET cdbcm::openmp)
+  target_link_libraries(cdbcm-mill PRIVATE cdbcm::openmp)
+endif()

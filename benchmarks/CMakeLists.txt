@@ -34,6 +34,9 @@ endif()
 # case, since one step of the full-scale sample takes seconds and the sample minutes to build.
 add_executable(cdbcm_mill_steps ${CMAKE_CURRENT_SOURCE_DIR}/mill_steps.cpp)
 target_link_libraries(cdbcm_mill_steps PRIVATE cdbcm_dev)
+if(TARGET cdbcm::openmp)
+  target_link_libraries(cdbcm_mill_steps PRIVATE cdbcm::openmp)  # numerics.sweep=partitioned
+endif()
 
 # Smoke run in the test suite: every registered case runs once (at least 1 ms of timing), except
 # the whole-scene studies with fixed iteration counts (the parallel-sweep comparison, the 1e5-cell

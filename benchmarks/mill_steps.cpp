@@ -136,7 +136,8 @@ int main(int argc, char** argv) {
     std::vector<shadow_record> shadows;
     for (const std::string& name : compared)
       shadows.push_back({solver::sweep::selectable(solver::sweep::parse_sweep_kind(name, "compare.sweeps"),
-                                                   static_cast<std::uint32_t>(c.numerics.sweep_block)),
+                                                   static_cast<std::uint32_t>(c.numerics.sweep_block),
+                                                   static_cast<std::uint32_t>(c.numerics.sweep_parts)),
                          {},
                          0,
                          0.0});

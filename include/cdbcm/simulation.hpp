@@ -135,8 +135,7 @@ class simulation {
                       const restitution_type& restitution = {}, const sweep_type& sweep = {})
       : params_(params), law_(law), restitution_(restitution), sweep_(sweep) {
     params_.validate();
-    solver::require_method_available<law_type, solver::linear_solver_of_t<Config>, sweep_type>(
-        params_.solver);
+    solver::require_method_available<law_type, solver::linear_solver_of_t<Config>>(params_.solver, sweep_);
     law_.validate();
     restitution_.validate();
     fragments_.set_parameters(params_.fragments);
@@ -281,7 +280,7 @@ class simulation {
   /// Changes the solver settings between steps (for example a tighter tolerance for a phase of a run).
   void set_solver_parameters(const solver::solver_parameters& solver) {
     solver.validate();
-    solver::require_method_available<law_type, solver::linear_solver_of_t<Config>, sweep_type>(solver);
+    solver::require_method_available<law_type, solver::linear_solver_of_t<Config>>(solver, sweep_);
     params_.solver = solver;
   }
   /// The contact law instance.
@@ -290,8 +289,12 @@ class simulation {
   const restitution_type& restitution() const { return restitution_; }
   /// The sweep order instance.
   const sweep_type& sweep_order() const { return sweep_; }
-  /// Replaces the sweep order from the next step on (a study that solves one state in several orders).
-  void set_sweep_order(const sweep_type& order) { sweep_ = order; }
+  /// Replaces the sweep order from the next step on (a study that solves one state in several
+  /// orders); throws input_error naming solver.method when the solver cannot take it.
+  void set_sweep_order(const sweep_type& order) {
+    solver::require_method_available<law_type, solver::linear_solver_of_t<Config>>(params_.solver, order);
+    sweep_ = order;
+  }
   /// The fragments of glued cells and which are solved as rigid bodies (with fragments.mode = rigid).
   const solver::rigid_fragments<point_state>& fragments() const { return fragments_; }
 

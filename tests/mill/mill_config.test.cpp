@@ -217,9 +217,26 @@ TEST_CASE("numerics.sweep names one of the shipped orders") {
     c.numerics.sweep = std::string(name);
     CHECK_NOTHROW(c.validate());
   }
-  c.numerics.sweep = "partitioned";  // a compile-time choice, not a run-time one
+  c.numerics.sweep = "random";
   CHECK(field_of_error(c) == "numerics.sweep");
-  CHECK(contains(validation_error(c), "got \"partitioned\""));
+  CHECK(contains(validation_error(c), "got \"random\""));
+  CHECK(contains(validation_error(c), "\"partitioned\""));
+}
+
+TEST_CASE("numerics.sweep = partitioned: sweep_parts in [1, 4096], and no anderson mixing with it") {
+  mill_config c;
+  c.numerics.sweep = "partitioned";
+  CHECK_NOTHROW(c.validate());
+  c.numerics.sweep_parts = 0;
+  CHECK(field_of_error(c) == "numerics.sweep_parts");
+  c.numerics.sweep_parts = 3;
+  c.numerics.solver = "subspace";
+  CHECK_NOTHROW(c.validate());
+  c.numerics.solver = "anderson";
+  CHECK(field_of_error(c) == "numerics.solver");
+  CHECK(contains(validation_error(c), "partitioned"));
+  c.numerics.sweep = "shuffled_per_step";
+  CHECK_NOTHROW(c.validate());
 }
 
 TEST_CASE("unknown preset names the known ones") {
@@ -242,8 +259,8 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 35);
-  CHECK(keys.size() == 35);
+  CHECK(count == 36);
+  CHECK(keys.size() == 36);
   CHECK(keys.count("numerics.sweep") == 1);
   CHECK(keys.count(".seed") == 1);
 }

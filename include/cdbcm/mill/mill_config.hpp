@@ -127,10 +127,13 @@ struct numerics_config {
   /// The order in which Gauss-Seidel visits the points in each sweep, one of
   /// solver::sweep::sweep_kind_names (solver/sweep/selectable.hpp): "shuffled" (the paper-run
   /// default, a fresh random permutation every sweep), "forward", "alternating", "block_shuffled"
-  /// (blocks of sweep_block points in storage order, shuffled every sweep) or "shuffled_per_step"
-  /// (one random permutation per step).
+  /// (blocks of sweep_block points in storage order, shuffled every sweep), "shuffled_per_step"
+  /// (one random permutation per step) or "partitioned" (sweep_parts parts of the contact graph
+  /// swept concurrently on up to as many OpenMP threads, OMP_NUM_THREADS, then the points across
+  /// the cuts; the trajectory depends on sweep_parts, not on the threads).
   std::string sweep = "shuffled";
   int sweep_block = 16;  ///< points per block of the "block_shuffled" order
+  int sweep_parts = 2;   ///< parts of the "partitioned" order
   /// Memberwise comparison.
   bool operator==(const numerics_config&) const = default;
 };
@@ -202,6 +205,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "solver", c.numerics.solver);
   visit("numerics", "sweep", c.numerics.sweep);
   visit("numerics", "sweep_block", c.numerics.sweep_block);
+  visit("numerics", "sweep_parts", c.numerics.sweep_parts);
   visit("output", "samples", c.output.samples);
   visit("output", "vtk_interval", c.output.vtk_interval);
   visit("output", "checkpoint_interval", c.output.checkpoint_interval);
@@ -402,8 +406,13 @@ inline void mill_config::validate() const {
   if (numerics.solver != "nlgs" && numerics.solver != "subspace" && numerics.solver != "anderson")
     throw input_error("numerics.solver",
                       "must be \"nlgs\", \"subspace\" or \"anderson\", got \"" + numerics.solver + "\"");
-  (void)solver::sweep::parse_sweep_kind(numerics.sweep, "numerics.sweep");
+  const auto sweep_kind = solver::sweep::parse_sweep_kind(numerics.sweep, "numerics.sweep");
   detail::check_int("numerics.sweep_block", numerics.sweep_block, 1, 1000000000);
+  detail::check_int("numerics.sweep_parts", numerics.sweep_parts, 1, 4096);
+  if (sweep_kind == solver::sweep::sweep_kind::partitioned && numerics.solver == "anderson")
+    throw input_error("numerics.solver",
+                      "anderson mixes whole sweeps of one serial order and numerics.sweep = \"partitioned\" "
+                      "is a parallel one: use \"nlgs\" or \"subspace\" with it, or a serial sweep");
 
   detail::check_int("output.samples", output.samples, 1, 1000000000);
   check_non_negative("output.vtk_interval", output.vtk_interval, "s");

@@ -29,19 +29,20 @@ template <class Law, class Linear>
 inline constexpr bool subspace_available = laws::HasLinearBranch<Law>&& SparseLinearSolver<Linear>;
 
 /// Throws input_error naming solver.method when the method is not available for Law, Linear and
-/// the sweep order Sweep (Anderson mixing needs a serial order).
+/// the sweep order `order` (Anderson mixing needs a serial order: a run-time choice such as
+/// sweep::selectable is checked by what it is now).
 template <class Law, class Linear, class Sweep>
-void require_method_available(const solver_parameters& params) {
+void require_method_available(const solver_parameters& params, const Sweep& order) {
   if (params.method == solver_method::subspace && !subspace_available<Law, Linear>)
     throw input_error("solver.method",
                       std::string("subspace needs a contact law with branch() (laws/local_branch.hpp) and a "
                                   "configuration with a linear_solver (solver/linear_solver.hpp); law ") +
                           std::string(Law::name) + " in this configuration has " +
                           (laws::HasLinearBranch<Law> ? "no linear_solver" : "no branch()"));
-  if (params.method == solver_method::anderson && sweep::ParallelSweepOrder<Sweep>)
+  if (params.method == solver_method::anderson && sweep::sweeps_in_parts(order))
     throw input_error("solver.method",
-                      "anderson mixes whole sweeps of one serial order; this configuration's sweep order is "
-                      "a parallel one (solver/sweep/partitioned.hpp): use nlgs with it");
+                      "anderson mixes whole sweeps of one serial order; this sweep order is a parallel one "
+                      "(solver/sweep/partitioned.hpp): use nlgs with it");
 }
 
 /// The solver's state between steps: Gauss-Seidel's work arrays, the subspace step's and the
@@ -64,14 +65,11 @@ struct contact_solver {
       if (params.method == solver_method::subspace)
         return solve_by_subspace(rows, states, status, active, bodies, law, order, theta_h, time_step, params,
                                  impulse_floor, velocity_floor);
-    } else {
-      require_method_available<Law, Linear, Sweep>(params);
     }
-    if constexpr (!sweep::ParallelSweepOrder<Sweep>) {
-      if (params.method == solver_method::anderson)
-        return anderson_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h,
-                                          time_step, params, impulse_floor, velocity_floor, nlgs, anderson);
-    }
+    require_method_available<Law, Linear>(params, order);
+    if (params.method == solver_method::anderson)
+      return anderson_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h, time_step,
+                                        params, impulse_floor, velocity_floor, nlgs, anderson);
     return nlgs_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h, time_step,
                                   params, impulse_floor, velocity_floor, nlgs);
   }

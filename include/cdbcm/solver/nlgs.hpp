@@ -11,18 +11,19 @@
 //   R  <- w R* + (1 - w) R        relaxation (w = 1 by default)
 //   v_i += M_i^-1 H_i dR, v_j -= M_j^-1 H_j dR
 //
-// With a sweep order that models sweep::ParallelSweepOrder (sweep/partitioned.hpp) each sweep
-// visits the policy's parts concurrently under OpenMP (parts share no movable body, so no two
-// threads touch the same velocity; immovable bodies such as the walls' ground slot are read but
-// never written), then its boundary points on one thread. The convergence sums are combined in
-// part order, never in thread order, so the result depends on the parts only. Without OpenMP the
-// same loop runs serially and gives the same bits.
+// With a sweep order that models sweep::ParallelSweepOrder (sweep/partitioned.hpp, or a run-time
+// choice that is parallel now: sweep::sweeps_in_parts) each sweep visits the policy's parts concurrently
+// under OpenMP (parts share no movable body, so no two threads touch the same velocity; immovable bodies such
+// as the walls' ground slot are read but never written), then its boundary points on one thread. The
+// convergence sums are combined in part order, never in thread order, so the result depends on the parts
+// only. Without OpenMP the same loop runs serially and gives the same bits.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -195,48 +196,59 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
   };
 
   report.converged = false;
+  bool in_parts = false;
   if constexpr (sweep::ParallelSweepOrder<Sweep>) {
-    static_assert(std::is_same_v<hooks_type, plain_sweeps>, "a parallel sweep order takes plain sweeps only");
-    (void)hooks;
-    order.partition(rows, active, bodies);
-    const std::uint32_t parts = order.parts();
-    work.part_sums.resize(parts);
-    // Unused where OpenMP is not found (the pragma that reads it vanishes).
-    [[maybe_unused]] const int threads =
-        std::max(1, std::min(static_cast<int>(parts), detail::max_threads()));
-    bool stop = false;
-    // One parallel region per solve; per sweep, a barrier after the parts and one after the
-    // boundary (the end of `single`), which also publishes `stop` to every thread. Parts are
-    // handed out one at a time: with more parts than threads, a thread that the system holds
-    // back delays the sweep by one part, not by a fixed share of it.
-    CDBCM_OMP(parallel num_threads(threads))
-    for (int sweep = 0; sweep < params.max_iterations && !stop; ++sweep) {
-      const bool measure = checked(sweep) && (!by_velocity || sweep > 0);
-      const bool record = by_velocity && checked(sweep + 1);
-      CDBCM_OMP(for schedule(dynamic, 1))
-      for (int k = 0; k < static_cast<int>(parts); ++k)
-        work.part_sums[k] =
-            pass.template run<true>(order.part(static_cast<std::uint32_t>(k), sweep), measure, record);
-      CDBCM_OMP(single) {
-        detail::sweep_sums total;
-        for (const detail::sweep_sums& s : work.part_sums) {
+    in_parts = sweep::sweeps_in_parts(order);
+    if constexpr (!std::is_same_v<hooks_type, plain_sweeps>) {
+      // A run-time order that is parallel now (contact_solver refuses the combination earlier,
+      // with the field to blame); a compile-time one never gets here with hooks.
+      if (in_parts) throw std::invalid_argument("nlgs_solve: a parallel sweep order takes plain sweeps only");
+    }
+  }
+  if constexpr (sweep::ParallelSweepOrder<Sweep> && std::is_same_v<hooks_type, plain_sweeps>) {
+    if (in_parts) {
+      order.partition(rows, active, bodies);
+      const std::uint32_t parts = order.parts();
+      work.part_sums.resize(parts);
+      // Unused where OpenMP is not found (the pragma that reads it vanishes).
+      [[maybe_unused]] const int threads =
+          std::max(1, std::min(static_cast<int>(parts), detail::max_threads()));
+      bool stop = false;
+      // One parallel region per solve; per sweep, a barrier after the parts and one after the
+      // boundary (the end of `single`), which also publishes `stop` to every thread. Parts are
+      // handed out one at a time: with more parts than threads, a thread that the system holds
+      // back delays the sweep by one part, not by a fixed share of it.
+      CDBCM_OMP(parallel num_threads(threads))
+      for (int sweep = 0; sweep < params.max_iterations && !stop; ++sweep) {
+        const bool measure = checked(sweep) && (!by_velocity || sweep > 0);
+        const bool record = by_velocity && checked(sweep + 1);
+        CDBCM_OMP(for schedule(dynamic, 1))
+        for (int k = 0; k < static_cast<int>(parts); ++k)
+          work.part_sums[k] =
+              pass.template run<true>(order.part(static_cast<std::uint32_t>(k), sweep), measure, record);
+        CDBCM_OMP(single) {
+          detail::sweep_sums total;
+          for (const detail::sweep_sums& s : work.part_sums) {
+            total.change += s.change;
+            total.impulse += s.impulse;
+            total.max_change = std::max(total.max_change, s.max_change);
+          }
+          const detail::sweep_sums s = pass.template run<true>(order.boundary(sweep), measure, record);
           total.change += s.change;
           total.impulse += s.impulse;
           total.max_change = std::max(total.max_change, s.max_change);
-        }
-        const detail::sweep_sums s = pass.template run<true>(order.boundary(sweep), measure, record);
-        total.change += s.change;
-        total.impulse += s.impulse;
-        total.max_change = std::max(total.max_change, s.max_change);
-        report.iterations = sweep + 1;
-        if (measure && detail::residuals_converged(report, total, by_velocity, n_active, params,
-                                                   impulse_floor, velocity_floor)) {
-          report.converged = true;
-          stop = true;
+          report.iterations = sweep + 1;
+          if (measure && detail::residuals_converged(report, total, by_velocity, n_active, params,
+                                                     impulse_floor, velocity_floor)) {
+            report.converged = true;
+            stop = true;
+          }
         }
       }
+      return report;
     }
-  } else {
+  }
+  {
     work.order.assign(active.begin(), active.end());
     const std::span<std::uint32_t> sequence(work.order);
     for (int sweep = 0; sweep < params.max_iterations; ++sweep) {

@@ -15,6 +15,7 @@
 #include "cdbcm/simulation.hpp"
 #include "cdbcm/solver/delassus_nlgs.hpp"
 #include "cdbcm/solver/natural_map_error.hpp"
+#include "cdbcm/solver/sweep/selectable.hpp"
 #include "cdbcm/solver/sweep/shuffled.hpp"
 #include "physics_support.hpp"
 
@@ -32,10 +33,15 @@ struct bonded_config : cdbcm::default_config {
   using sweep_order = partitioned;
 };
 using wall_simulation = cdbcm::simulation<bonded_config>;
+// The same with the order chosen at run time (cdbcm-mill's numerics.sweep).
+struct selectable_config : bonded_config {
+  using sweep_order = cdbcm::solver::sweep::selectable;
+};
 
 constexpr double side = 1e-2;
 
-wall_simulation make_wall(std::uint32_t parts, int nx, int ny) {
+template <class Config = bonded_config>
+cdbcm::simulation<Config> make_wall(typename Config::sweep_order order, int nx, int ny) {
   cdbcm::simulation_parameters p;
   p.time_step = 1e-4;
   p.alert_distance = 1e-4;
@@ -43,8 +49,8 @@ wall_simulation make_wall(std::uint32_t parts, int nx, int ny) {
   p.solver.tolerance = 1e-6;
   p.solver.max_iterations = 100;
   p.seed = 7;
-  wall_simulation sim(p, cdbcm::laws::bonded_cell<>{.c_n = 2e3, .beta = 1, .epsilon = 1e-6, .mu = 0.4}, {},
-                      partitioned{parts});
+  cdbcm::simulation<Config> sim(
+      p, cdbcm::laws::bonded_cell<>{.c_n = 2e3, .beta = 1, .epsilon = 1e-6, .mu = 0.4}, {}, order);
   sim.add_plane(cdbcm::body::plane_wall{{0, 0}, {0, 1}, {0, 0}});
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x)
@@ -60,8 +66,13 @@ wall_simulation make_wall(std::uint32_t parts, int nx, int ny) {
   return sim;
 }
 
+wall_simulation make_wall(std::uint32_t parts, int nx, int ny) {
+  return make_wall(partitioned{parts}, nx, ny);
+}
+
 // Everything a step leaves behind that the next one reads, as raw doubles.
-std::vector<double> snapshot(const wall_simulation& sim) {
+template <class Simulation>
+std::vector<double> snapshot(const Simulation& sim) {
   std::vector<double> out;
   for (body_index b = 0; b < sim.bodies().size(); ++b) {
     out.push_back(sim.bodies().position(b).x());
@@ -78,12 +89,17 @@ std::vector<double> snapshot(const wall_simulation& sim) {
   return out;
 }
 
-std::vector<double> run(std::uint32_t parts, int steps, int* broken = nullptr) {
-  auto sim = make_wall(parts, 12, 8);
+template <class Config>
+std::vector<double> run_order(typename Config::sweep_order order, int steps, int* broken = nullptr) {
+  auto sim = make_wall<Config>(order, 12, 8);
   int b = 0;
   for (int k = 0; k < steps; ++k) b += static_cast<int>(sim.step().broken_points);
   if (broken) *broken = b;
   return snapshot(sim);
+}
+
+std::vector<double> run(std::uint32_t parts, int steps, int* broken = nullptr) {
+  return run_order<bonded_config>(partitioned{parts}, steps, broken);
 }
 
 bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
@@ -182,6 +198,43 @@ TEST_SUITE("solver/sweep/partitioned") {
     CHECK(bitwise_equal(a, run(2, 12)));
     // Another number of parts is another Gauss-Seidel order, hence other round-off.
     CHECK(!bitwise_equal(a, run(3, 12)));
+  }
+
+  TEST_CASE(
+      "chosen at run time (sweep::selectable), the partitioned order is the compiled-in one, bit for bit") {
+    using cdbcm::solver::sweep::selectable;
+    using cdbcm::solver::sweep::sweep_kind;
+    CHECK(selectable(sweep_kind::partitioned).parallel());
+    CHECK(!selectable(sweep_kind::shuffled).parallel());
+    CHECK(!cdbcm::solver::sweep::sweeps_in_parts(selectable(sweep_kind::forward)));
+    CHECK(cdbcm::solver::sweep::sweeps_in_parts(partitioned{2}));
+    for (const std::uint32_t parts : {2u, 3u}) {
+      CAPTURE(parts);
+      CHECK(bitwise_equal(run_order<selectable_config>(selectable(sweep_kind::partitioned, 16, parts), 12),
+                          run(parts, 12)));
+    }
+    // A serial kind of the same type runs the serial loop: the shuffled order's trajectory.
+    struct shuffled_config : bonded_config {
+      using sweep_order = cdbcm::solver::sweep::shuffled;
+    };
+    const auto serial = run_order<selectable_config>(selectable(sweep_kind::shuffled), 12);
+    CHECK(bitwise_equal(serial, run_order<shuffled_config>(cdbcm::solver::sweep::shuffled{}, 12)));
+    CHECK(!bitwise_equal(serial, run(2, 12)));
+  }
+
+  TEST_CASE("anderson mixing refuses the run-time partitioned order, naming solver.method, before any step") {
+    using cdbcm::solver::sweep::selectable;
+    using cdbcm::solver::sweep::sweep_kind;
+    auto sim = make_wall<selectable_config>(selectable(sweep_kind::shuffled), 4, 3);
+    auto anderson = sim.parameters().solver;
+    anderson.method = cdbcm::solver::solver_method::anderson;
+    sim.set_solver_parameters(anderson);  // a serial order: accepted
+    CHECK_THROWS_WITH_AS(sim.set_sweep_order(selectable(sweep_kind::partitioned)),
+                         doctest::Contains("solver.method"), cdbcm::input_error);
+    CHECK(sim.sweep_order().kind() == sweep_kind::shuffled);  // the refused order did not land
+    CHECK_THROWS_WITH_AS((make_wall<selectable_config>(selectable(sweep_kind::partitioned), 4, 3)
+                              .set_solver_parameters(anderson)),
+                         doctest::Contains("solver.method"), cdbcm::input_error);
   }
 
 #if defined(_OPENMP)

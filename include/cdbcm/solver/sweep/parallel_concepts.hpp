@@ -29,6 +29,10 @@ namespace cdbcm::solver::sweep {
 ///      points that are in no part; every active point is in exactly one part or the boundary.
 ///  (9) The partition and the orders depend only on the inputs, the seed and P, never on the
 ///      number of threads that run the parts, so that a trajectory is reproducible for a given P.
+/// Optional:
+/// (10) order.parallel() -> bool, for an order chosen at run time (sweep/selectable.hpp): false
+///      means this order is a serial one now, and the solver uses arrange() as for a SweepOrder.
+///      Without the member the order always sweeps in parts.
 template <class S>
 concept ParallelSweepOrder = SweepOrder<S> &&
     requires(S& order, const S& c, std::span<const contact_row> rows, std::span<const std::uint32_t> active,
@@ -38,5 +42,22 @@ concept ParallelSweepOrder = SweepOrder<S> &&
   { order.part(k, sweep) } -> std::convertible_to<std::span<const std::uint32_t>>;
   { order.boundary(sweep) } -> std::convertible_to<std::span<const std::uint32_t>>;
 };
+
+/// Whether `order` sweeps in parts: a ParallelSweepOrder whose optional parallel() (requirement
+/// (10)) is absent or true.
+template <class S>
+[[nodiscard]] constexpr bool sweeps_in_parts(const S& order) {
+  if constexpr (!ParallelSweepOrder<S>) {
+    (void)order;
+    return false;
+  } else if constexpr (requires {
+                         { order.parallel() } -> std::convertible_to<bool>;
+                       }) {
+    return order.parallel();
+  } else {
+    (void)order;
+    return true;
+  }
+}
 
 }  // namespace cdbcm::solver::sweep
