@@ -137,7 +137,8 @@ int main(int argc, char** argv) {
     for (const std::string& name : compared)
       shadows.push_back({solver::sweep::selectable(solver::sweep::parse_sweep_kind(name, "compare.sweeps"),
                                                    static_cast<std::uint32_t>(c.numerics.sweep_block),
-                                                   static_cast<std::uint32_t>(c.numerics.sweep_parts)),
+                                                   static_cast<std::uint32_t>(c.numerics.sweep_parts),
+                                                   c.numerics.sweep_threads),
                          {},
                          0,
                          0.0});
@@ -207,6 +208,15 @@ int main(int argc, char** argv) {
     }
     std::printf("points per step: %.0f, of them in the reduced sweep (rigid fragments) %.0f\n", per(points),
                 per(reduced_points));
+    if (sim.sweep_order().parallel()) {
+      const auto& tuner = sim.sweep_order().thread_choice();
+      std::printf(
+          "partitioned sweep: %llu of %llu segments on more than one thread; %.1f ns per visit on one "
+          "thread, %.1f on more (moving averages)\n",
+          static_cast<unsigned long long>(tuner.parallel_segments()),
+          static_cast<unsigned long long>(tuner.segments()), 1e9 * tuner.seconds_per_visit_one(),
+          1e9 * tuner.seconds_per_visit_many());
+    }
     std::sort(per_step.begin(), per_step.end());
     const auto quantile = [&](double q) {
       return per_step[std::min(per_step.size() - 1,

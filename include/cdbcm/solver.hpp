@@ -24,4 +24,5 @@
 #include "cdbcm/solver/sweep/selectable.hpp"
 #include "cdbcm/solver/sweep/shuffled.hpp"
 #include "cdbcm/solver/sweep/shuffled_per_step.hpp"
+#include "cdbcm/solver/sweep/thread_tuner.hpp"
 #include "cdbcm/solver/warm_start.hpp"

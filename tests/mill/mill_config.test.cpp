@@ -223,13 +223,19 @@ TEST_CASE("numerics.sweep names one of the shipped orders") {
   CHECK(contains(validation_error(c), "\"partitioned\""));
 }
 
-TEST_CASE("numerics.sweep = partitioned: sweep_parts in [1, 4096], and no anderson mixing with it") {
+TEST_CASE(
+    "numerics.sweep = partitioned: sweep_parts in [1, 4096], sweep_threads in [0, 4096], and no anderson "
+    "mixing with it") {
   mill_config c;
   c.numerics.sweep = "partitioned";
   CHECK_NOTHROW(c.validate());
   c.numerics.sweep_parts = 0;
   CHECK(field_of_error(c) == "numerics.sweep_parts");
   c.numerics.sweep_parts = 3;
+  c.numerics.sweep_threads = -1;
+  CHECK(field_of_error(c) == "numerics.sweep_threads");
+  c.numerics.sweep_threads = 1;
+  CHECK_NOTHROW(c.validate());
   c.numerics.solver = "subspace";
   CHECK_NOTHROW(c.validate());
   c.numerics.solver = "anderson";
@@ -259,8 +265,8 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 36);
-  CHECK(keys.size() == 36);
+  CHECK(count == 37);
+  CHECK(keys.size() == 37);
   CHECK(keys.count("numerics.sweep") == 1);
   CHECK(keys.count(".seed") == 1);
 }

@@ -134,6 +134,10 @@ struct numerics_config {
   std::string sweep = "shuffled";
   int sweep_block = 16;  ///< points per block of the "block_shuffled" order
   int sweep_parts = 2;   ///< parts of the "partitioned" order
+  /// Threads of the "partitioned" order: 0 chooses per segment of a solve between one thread and
+  /// min(sweep_parts, OMP_NUM_THREADS) by measured speed (solver/sweep/thread_tuner.hpp); n >= 1
+  /// uses min(n, sweep_parts, OMP_NUM_THREADS). Changes the time only, never the result.
+  int sweep_threads = 0;
   /// Memberwise comparison.
   bool operator==(const numerics_config&) const = default;
 };
@@ -206,6 +210,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "sweep", c.numerics.sweep);
   visit("numerics", "sweep_block", c.numerics.sweep_block);
   visit("numerics", "sweep_parts", c.numerics.sweep_parts);
+  visit("numerics", "sweep_threads", c.numerics.sweep_threads);
   visit("output", "samples", c.output.samples);
   visit("output", "vtk_interval", c.output.vtk_interval);
   visit("output", "checkpoint_interval", c.output.checkpoint_interval);
@@ -409,6 +414,7 @@ inline void mill_config::validate() const {
   const auto sweep_kind = solver::sweep::parse_sweep_kind(numerics.sweep, "numerics.sweep");
   detail::check_int("numerics.sweep_block", numerics.sweep_block, 1, 1000000000);
   detail::check_int("numerics.sweep_parts", numerics.sweep_parts, 1, 4096);
+  detail::check_int("numerics.sweep_threads", numerics.sweep_threads, 0, 4096);
   if (sweep_kind == solver::sweep::sweep_kind::partitioned && numerics.solver == "anderson")
     throw input_error("numerics.solver",
                       "anderson mixes whole sweeps of one serial order and numerics.sweep = \"partitioned\" "

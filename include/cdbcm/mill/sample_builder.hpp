@@ -114,7 +114,7 @@ typename C::sweep_order run_sweep_order(const mill_config& c) {
   if constexpr (std::is_same_v<order, solver::sweep::selectable>) {
     return order(solver::sweep::parse_sweep_kind(c.numerics.sweep, "numerics.sweep"),
                  static_cast<std::uint32_t>(c.numerics.sweep_block),
-                 static_cast<std::uint32_t>(c.numerics.sweep_parts));
+                 static_cast<std::uint32_t>(c.numerics.sweep_parts), c.numerics.sweep_threads);
   } else {
     if (c.numerics.sweep != order::name)
       throw input_error("numerics.sweep", "this configuration's sweep order is compiled in (\"" +

@@ -19,7 +19,9 @@
 // only. Without OpenMP the same loop runs serially and gives the same bits.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -61,13 +63,22 @@ inline void apply_impulse_to_movable(const contact_row& c, body::body_velocity& 
   }
 }
 
+/// A body's velocity record alone on a 64-byte cache line. The parallel sweep works on a copy of
+/// the velocities in this form: the parts' bodies are interleaved in storage (a part is a region of
+/// the contact graph, not a range of indices), so with 40-byte records half the lines the parts
+/// write hold bodies of both, and every visit would bounce such a line between the cores (false
+/// sharing: measured, each part's sweep 35 % slower on two threads than on one).
+struct alignas(64) line_velocity : body::body_velocity {};
+static_assert(sizeof(line_velocity) == 64);
+
 /// The inputs of a sweep shared by the serial and the parallel loops; run() visits a sequence.
-template <class Law>
+/// Body is the velocity record: body::body_velocity, or line_velocity for the parallel copy.
+template <class Law, class Body = body::body_velocity>
 struct nlgs_pass {
   std::span<contact_row> rows;
   std::span<const typename Law::point_state> states;
   std::span<laws::contact_status> status;
-  std::span<body::body_velocity> bodies;
+  std::span<Body> bodies;
   const Law& law;
   laws::velocity2* settled;
   double theta_h, time_step, relax;
@@ -78,7 +89,7 @@ struct nlgs_pass {
     double sum_change = 0, sum_impulse = 0, max_change = 0;
     for (const std::uint32_t a : sequence) {
       contact_row& c = rows[a];
-      body::body_velocity& bi = bodies[c.i];
+      body::body_velocity& bi = bodies[c.i];  // a line_velocity is one
       body::body_velocity& bj = bodies[c.j];
       const laws::velocity2 u = relative_velocity(c, bi, bj);
       const laws::local_problem p = local_problem_of(c, u, theta_h, time_step);
@@ -147,11 +158,17 @@ inline bool residuals_converged(solve_report& report, const sweep_sums& sums, bo
 
 }  // namespace detail
 
+/// Point visits per segment of a parallel solve, the unit in which its thread count is chosen
+/// (sweep/thread_tuner.hpp): about 4 ms of sweeping at 30 ns per visit, long against the cost of
+/// opening a parallel region (microseconds), short against a solve (up to 3000 sweeps).
+inline constexpr std::size_t parallel_segment_visits = std::size_t{1} << 17;
+
 /// Work arrays of the solver, kept between steps so that a step allocates nothing once sized.
 struct nlgs_workspace {
   std::vector<std::uint32_t> order;           ///< the points in the order of the current sweep
   std::vector<laws::velocity2> settled;       ///< each point's relative velocity right after its last solve
   std::vector<detail::sweep_sums> part_sums;  ///< per part of a parallel sweep order
+  std::vector<detail::line_velocity> lines;   ///< the velocities, one per cache line, for a parallel sweep
 };
 
 /// What a solver built on nlgs_solve's serial sweeps does around each sweep; this default does
@@ -210,41 +227,66 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
       order.partition(rows, active, bodies);
       const std::uint32_t parts = order.parts();
       work.part_sums.resize(parts);
-      // Unused where OpenMP is not found (the pragma that reads it vanishes).
-      [[maybe_unused]] const int threads =
-          std::max(1, std::min(static_cast<int>(parts), detail::max_threads()));
+      // The sweeps work on a copy of the velocities with one body per cache line (line_velocity);
+      // same values, same arithmetic, same bits.
+      work.lines.resize(bodies.size());
+      for (std::size_t b = 0; b < bodies.size(); ++b)
+        static_cast<body::body_velocity&>(work.lines[b]) = bodies[b];
+      const detail::nlgs_pass<Law, detail::line_velocity> lined{rows,       states,    status,
+                                                                work.lines, law,       work.settled.data(),
+                                                                theta_h,    time_step, params.relaxation,
+                                                                by_velocity};
+      const int available = std::max(1, std::min(static_cast<int>(parts), detail::max_threads()));
+      // Segments of about parallel_segment_visits visits, each with the thread count the order's
+      // tuner chooses (optional requirement (11); without one, every available thread).
+      const int per_segment =
+          static_cast<int>(std::max<std::size_t>(1, parallel_segment_visits / active.size()));
       bool stop = false;
-      // One parallel region per solve; per sweep, a barrier after the parts and one after the
-      // boundary (the end of `single`), which also publishes `stop` to every thread. Parts are
-      // handed out one at a time: with more parts than threads, a thread that the system holds
-      // back delays the sweep by one part, not by a fixed share of it.
-      CDBCM_OMP(parallel num_threads(threads))
-      for (int sweep = 0; sweep < params.max_iterations && !stop; ++sweep) {
-        const bool measure = checked(sweep) && (!by_velocity || sweep > 0);
-        const bool record = by_velocity && checked(sweep + 1);
-        CDBCM_OMP(for schedule(dynamic, 1))
-        for (int k = 0; k < static_cast<int>(parts); ++k)
-          work.part_sums[k] =
-              pass.template run<true>(order.part(static_cast<std::uint32_t>(k), sweep), measure, record);
-        CDBCM_OMP(single) {
-          detail::sweep_sums total;
-          for (const detail::sweep_sums& s : work.part_sums) {
+      for (int first = 0; first < params.max_iterations && !stop; first += per_segment) {
+        const int last = std::min(params.max_iterations, first + per_segment);
+        [[maybe_unused]] int threads = available;
+        if constexpr (requires { order.thread_choice(); }) threads = order.thread_choice().choose(available);
+        const auto started = std::chrono::steady_clock::now();
+        // One parallel region per segment (one thread: no team, the same loop); per sweep a
+        // barrier after the parts and one after the boundary (the end of `single`), which also
+        // publishes `stop` to every thread. Parts are handed out one at a time: with more parts
+        // than threads, a thread that the system holds back delays the sweep by one part, not by
+        // a fixed share of it.
+        CDBCM_OMP(parallel num_threads(threads) if (threads > 1))
+        for (int sweep = first; sweep < last && !stop; ++sweep) {
+          const bool measure = checked(sweep) && (!by_velocity || sweep > 0);
+          const bool record = by_velocity && checked(sweep + 1);
+          CDBCM_OMP(for schedule(dynamic, 1))
+          for (int k = 0; k < static_cast<int>(parts); ++k)
+            work.part_sums[k] =
+                lined.template run<true>(order.part(static_cast<std::uint32_t>(k), sweep), measure, record);
+          CDBCM_OMP(single) {
+            detail::sweep_sums total;
+            for (const detail::sweep_sums& s : work.part_sums) {
+              total.change += s.change;
+              total.impulse += s.impulse;
+              total.max_change = std::max(total.max_change, s.max_change);
+            }
+            const detail::sweep_sums s = lined.template run<true>(order.boundary(sweep), measure, record);
             total.change += s.change;
             total.impulse += s.impulse;
             total.max_change = std::max(total.max_change, s.max_change);
-          }
-          const detail::sweep_sums s = pass.template run<true>(order.boundary(sweep), measure, record);
-          total.change += s.change;
-          total.impulse += s.impulse;
-          total.max_change = std::max(total.max_change, s.max_change);
-          report.iterations = sweep + 1;
-          if (measure && detail::residuals_converged(report, total, by_velocity, n_active, params,
-                                                     impulse_floor, velocity_floor)) {
-            report.converged = true;
-            stop = true;
+            report.iterations = sweep + 1;
+            if (measure && detail::residuals_converged(report, total, by_velocity, n_active, params,
+                                                       impulse_floor, velocity_floor)) {
+              report.converged = true;
+              stop = true;
+            }
           }
         }
+        if constexpr (requires { order.thread_choice(); }) {
+          const double seconds =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+          order.thread_choice().record(threads, seconds,
+                                       static_cast<std::uint64_t>(report.iterations - first) * active.size());
+        }
       }
+      for (std::size_t b = 0; b < bodies.size(); ++b) bodies[b] = work.lines[b];
       return report;
     }
   }

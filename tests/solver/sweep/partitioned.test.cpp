@@ -250,6 +250,22 @@ TEST_SUITE("solver/sweep/partitioned") {
   }
 #endif
 
+  TEST_CASE("the thread count of each segment of a solve changes no bit: fixed 1, fixed 2 and measured") {
+    // 40 x 30 cells: each 100-sweep solve has several segments of parallel_segment_visits visits,
+    // so the measured choice may change inside a solve.
+    const auto with = [](int threads) {
+      auto sim = make_wall(partitioned{2, true, threads}, 40, 30);
+      std::size_t points = 0;
+      for (int k = 0; k < 6; ++k) points = std::max<std::size_t>(points, sim.step().solve.active_points);
+      CHECK(points * static_cast<std::size_t>(sim.parameters().solver.max_iterations) >
+            3 * cdbcm::solver::parallel_segment_visits);
+      return snapshot(sim);
+    };
+    const auto one = with(1);
+    CHECK(bitwise_equal(one, with(2)));
+    CHECK(bitwise_equal(one, with(0)));
+  }
+
   TEST_CASE("partitioned sweeps solve a static wall: the plane carries its weight, nothing moves") {
     auto sim = make_wall(2, 12, 8);
     // Leave out the falling block: only the wall itself.

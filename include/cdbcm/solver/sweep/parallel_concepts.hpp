@@ -33,6 +33,9 @@ namespace cdbcm::solver::sweep {
 /// (10) order.parallel() -> bool, for an order chosen at run time (sweep/selectable.hpp): false
 ///      means this order is a serial one now, and the solver uses arrange() as for a SweepOrder.
 ///      Without the member the order always sweeps in parts.
+/// (11) order.thread_choice() -> sweep::thread_tuner& (sweep/thread_tuner.hpp): the solver asks it
+///      for the thread count of each segment of a solve and reports the time the segment took.
+///      Without the member every available thread is used.
 template <class S>
 concept ParallelSweepOrder = SweepOrder<S> &&
     requires(S& order, const S& c, std::span<const contact_row> rows, std::span<const std::uint32_t> active,

@@ -33,6 +33,7 @@
 #include "cdbcm/solver/contact_row.hpp"
 #include "cdbcm/solver/detail/openmp.hpp"
 #include "cdbcm/solver/sweep/parallel_concepts.hpp"
+#include "cdbcm/solver/sweep/thread_tuner.hpp"
 
 namespace cdbcm::solver::sweep {
 
@@ -50,7 +51,11 @@ class partitioned {
   /// longer boundary). 0 takes the number of OpenMP threads at each partition (1 without
   /// OpenMP), which makes the trajectory depend on OMP_NUM_THREADS: give P explicitly for runs
   /// that must be reproducible across machines.
-  explicit partitioned(std::uint32_t parts, bool shuffle = true) : requested_(parts), shuffle_(shuffle) {}
+  /// threads: 0 lets the solver choose per segment between one thread and min(P, OpenMP threads)
+  /// by measured speed (sweep/thread_tuner.hpp); n >= 1 always uses min(n, P, OpenMP threads).
+  /// The choice changes the time only, never the result.
+  explicit partitioned(std::uint32_t parts, bool shuffle = true, int threads = 0)
+      : requested_(parts), shuffle_(shuffle), threads_(threads) {}
 
   /// Requirement (3): the step's partition orders and shuffles come from this seed.
   void begin_step(std::uint64_t seed) {
@@ -76,14 +81,17 @@ class partitioned {
       return bodies[b].inv_mass != 0 || bodies[b].inv_inertia != 0;
     };
 
-    // Contact graph of the movable bodies in compressed rows; weight = active points on a body.
+    // Contact graph of the movable bodies in compressed rows; weight = its share of the active points.
     head_.assign(n + 1, 0);
     weight_.assign(n, 0);
     for (const std::uint32_t a : active) {
       const contact_row& c = rows[a];
       const bool mi = movable(c.i), mj = movable(c.j);
-      if (mi) ++weight_[c.i];
-      if (mj) ++weight_[c.j];
+      // Weights in half points, so that a part's weight is twice the points it sweeps: a point
+      // between two movable bodies gives each one half, a point on one movable body (a wall, a
+      // kinematic body) gives it the whole point.
+      if (mi) weight_[c.i] += mj ? 1 : 2;
+      if (mj) weight_[c.j] += mi ? 1 : 2;
       if (mi && mj) {
         ++head_[c.i + 1];
         ++head_[c.j + 1];
@@ -150,6 +158,10 @@ class partitioned {
   std::span<const std::uint32_t> part(std::uint32_t k, int) { return arranged(k); }
   /// Requirement (8): the points across the cuts, in this sweep's order.
   std::span<const std::uint32_t> boundary(int) { return arranged(parts_); }
+  /// Optional requirement (11): the thread count of each segment of a solve.
+  thread_tuner& thread_choice() { return threads_; }
+  /// The same, to read its measurements.
+  const thread_tuner& thread_choice() const { return threads_; }
 
  private:
   static constexpr std::uint8_t unvisited = 0, probed = 1, placed = 2;
@@ -195,6 +207,7 @@ class partitioned {
 
   std::uint32_t requested_ = 0;
   bool shuffle_ = true;
+  thread_tuner threads_;
   std::uint32_t parts_ = 1;
   std::uint64_t seed_ = 0;
   rng whole_{0};

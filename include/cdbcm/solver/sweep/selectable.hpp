@@ -63,10 +63,11 @@ class selectable {
   selectable() = default;
   /// The order of kind k; `block` is block_shuffled's points per block and `parts` the
   /// partitioned order's P (each ignored by the other kinds). P = 0 takes the number of OpenMP
-  /// threads, which makes the trajectory depend on it (sweep/partitioned.hpp).
+  /// threads, which makes the trajectory depend on it (sweep/partitioned.hpp). `threads` is the
+  /// partitioned order's thread count: 0 chosen by measurement, n >= 1 fixed (time only).
   explicit selectable(sweep_kind k, std::uint32_t block = block_shuffled::default_block,
-                      std::uint32_t parts = 2)
-      : kind_(k), blocks_(block), parts_(parts) {}
+                      std::uint32_t parts = 2, int threads = 0)
+      : kind_(k), blocks_(block), parts_(parts, true, threads) {}
 
   /// Which order this is.
   [[nodiscard]] sweep_kind kind() const { return kind_; }
@@ -96,6 +97,10 @@ class selectable {
   std::span<const std::uint32_t> part(std::uint32_t k, int sweep) { return parts_.part(k, sweep); }
   /// Requirement (8).
   std::span<const std::uint32_t> boundary(int sweep) { return parts_.boundary(sweep); }
+  /// Optional requirement (11): the partitioned order's thread count per segment.
+  thread_tuner& thread_choice() { return parts_.thread_choice(); }
+  /// The same, to read its measurements.
+  const thread_tuner& thread_choice() const { return parts_.thread_choice(); }
 
  private:
   // Calls f with the order kind_ names.
