@@ -20,6 +20,8 @@
 // A fragment that is not locked relocks once all its internal points are intact and have stuck for
 // `relock_steps` consecutive steps. Yielding, Delta, breakage and breakage events stay at the
 // cell level: an unlocked fragment's points are swept like any other.
+// The checks of step 3 run on the parallel sweep's threads when the step's order is a parallel
+// one (sweep/parallel_concepts.hpp): fragments share no point, so they are independent.
 //
 // The fragments' poses are kept as (X, Phi) and the cells' poses and velocities are written from
 // them (x_c = X + R(Phi) s_c), at the intermediate configuration and at the end of the step, so
@@ -40,11 +42,14 @@
 #include "cdbcm/geometry/vec.hpp"
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/solver/contact_row.hpp"
+#include "cdbcm/solver/detail/openmp.hpp"
 #include "cdbcm/solver/fragment_balance.hpp"
 #include "cdbcm/solver/nlgs.hpp"
 #include "cdbcm/solver/parameters.hpp"
 #include "cdbcm/solver/sweep/concepts.hpp"
 #include "cdbcm/solver/sweep/forward.hpp"
+#include "cdbcm/solver/sweep/parallel_concepts.hpp"
+#include "cdbcm/solver/sweep/thread_tuner.hpp"
 
 namespace cdbcm::solver {
 
@@ -261,8 +266,8 @@ class rigid_fragments {
       write_back(s, bodies);
       const auto t3 = clock::now();
       report.reduce_seconds += seconds(t2, t3);
-      const bool unlocked =
-          check_all(s, bodies, law, theta_h, time_step, impulse_floor, velocity_floor, report);
+      const bool unlocked = check_all(s, bodies, law, theta_h, time_step, impulse_floor, velocity_floor,
+                                      check_threads(order), report);
       report.check_seconds += seconds(t3, clock::now());
       if (!unlocked) break;
     }
@@ -312,6 +317,20 @@ class rigid_fragments {
   }
 
  private:
+  // What one fragment's check found (tallied into the report in fragment order after the checks).
+  struct check_outcome {
+    bool exact = false;              // the minimum-norm test failed: the feasibility solve ran
+    bool unlocked = false;           // that solve failed too
+    std::uint32_t exact_sweeps = 0;  // its sweeps
+  };
+  // One thread's work arrays for the checks.
+  struct check_workspace {
+    std::vector<double> rhs, internal_impulses;  // a fragment's balance: B and R_0
+    std::vector<std::uint32_t> local_active;     // its internal points
+    std::vector<laws::velocity2> saved_shift;    // their drift corrections, off during the solve
+    nlgs_workspace work;
+    sweep::forward order;
+  };
   struct group {
     std::vector<body::body_index> cells;  // ascending
     std::vector<std::uint32_t> points;    // internal glue points
@@ -663,11 +682,33 @@ class rigid_fragments {
     }
   }
 
-  // The internal check of every locked fragment; true if one was unlocked.
+  // Threads for the internal checks: those the parallel sweep uses when the step's order is one
+  // (sweep/parallel_concepts.hpp) and its thread tuner prefers them; one otherwise, so that the
+  // default serial orders keep a serial step and a busy machine is not asked for a second core.
+  // The checks of different fragments share nothing (a fragment's internal points join its own
+  // cells), so the count changes no bit.
+  template <class Sweep>
+  static int check_threads(const Sweep& order) {
+    if constexpr (sweep::ParallelSweepOrder<Sweep>) {
+      if constexpr (requires { order.parallel(); })
+        if (!order.parallel()) return 1;
+      const int available = std::max(1, detail::max_threads());
+      if constexpr (requires { order.thread_choice(); }) {
+        const sweep::thread_tuner& tuner = order.thread_choice();
+        if (tuner.fixed() > 0) return std::min(tuner.fixed(), available);
+        return tuner.prefers_many() ? available : 1;
+      }
+      return available;
+    } else {
+      return 1;
+    }
+  }
+
+  // The internal check of every locked fragment, on `threads` threads; true if one was unlocked.
   template <laws::ContactLaw Law>
   bool check_all(const fragment_step<typename Law::point_state>& s, const body::body_store& bodies,
                  const Law& law, double theta_h, double time_step, double impulse_floor,
-                 double velocity_floor, fragment_report& report) {
+                 double velocity_floor, int threads, fragment_report& report) {
     // External impulse on each cell of a locked fragment (F_x, F_y, torque about its centroid).
     external_.assign(3 * s.velocities.size(), 0.0);
     for (const std::uint32_t a : s.active) {
@@ -682,16 +723,38 @@ class rigid_fragments {
       external_[3 * c.j + 1] -= py;
       external_[3 * c.j + 2] -= c.r_t * c.rtj + c.r_n * c.rnj;
     }
-    bool unlocked = false;
-    for (group& g : groups_) {
-      if (!g.locked) continue;
-      ++report.checks;
-      if (minimum_norm_admissible(s, bodies, law, g, theta_h, time_step)) continue;
-      ++report.exact_checks;
-      if (feasible(s, law, g, theta_h, time_step, impulse_floor, velocity_floor, report)) continue;
+    // The feasibility solves write the velocities of their own fragment's cells only.
+    if (local_velocities_.size() != s.velocities.size())
+      local_velocities_.assign(s.velocities.begin(), s.velocities.end());
+    to_check_.clear();
+    for (std::uint32_t gi = 0; gi < groups_.size(); ++gi)
+      if (groups_[gi].locked) to_check_.push_back(gi);
+    outcome_.assign(to_check_.size(), check_outcome{});
+    threads = std::max(1, std::min<int>(threads, static_cast<int>(to_check_.size())));
+    if (check_work_.size() < static_cast<std::size_t>(threads))
+      check_work_.resize(static_cast<std::size_t>(threads));
+    const auto count = static_cast<std::ptrdiff_t>(to_check_.size());
+    // Dynamic chunks of a few fragments: their costs differ by orders of magnitude (a passing
+    // minimum-norm test against a feasibility solve of up to check_max_iterations sweeps).
+    CDBCM_OMP(parallel for schedule(dynamic, 4) num_threads(threads) if (threads > 1))
+    for (std::ptrdiff_t k = 0; k < count; ++k) {
+      check_workspace& w = check_work_[static_cast<std::size_t>(detail::thread_index())];
+      group& g = groups_[to_check_[static_cast<std::size_t>(k)]];
+      check_outcome& out = outcome_[static_cast<std::size_t>(k)];
+      if (minimum_norm_admissible(s, bodies, law, g, theta_h, time_step, w)) continue;
+      out.exact = true;
+      if (feasible(s, law, g, theta_h, time_step, impulse_floor, velocity_floor, w, out.exact_sweeps))
+        continue;
       unlock(g);
-      ++report.unlocks;
-      unlocked = true;
+      out.unlocked = true;
+    }
+    bool unlocked = false;
+    for (const check_outcome& out : outcome_) {
+      ++report.checks;
+      report.exact_checks += out.exact ? 1 : 0;
+      report.exact_sweeps += out.exact_sweeps;
+      report.unlocks += out.unlocked ? 1 : 0;
+      unlocked = unlocked || out.unlocked;
     }
     // The points of an unlocked fragment and its contacts restart from the step's warm start (the
     // previous step's impulses), as the cell-level solve does: the reduced solve's impulses were
@@ -716,10 +779,12 @@ class rigid_fragments {
   template <laws::ContactLaw Law>
   bool minimum_norm_admissible(const fragment_step<typename Law::point_state>& s,
                                const body::body_store& bodies, const Law& law, group& g, double theta_h,
-                               double time_step) {
+                               double time_step, check_workspace& w) {
     if (!g.balance_ready) return false;  // rebuilt at the next lock; the exact solve decides now
     const std::size_t nc = g.cells.size();
-    rhs_.resize(3 * nc);
+    std::vector<double>& rhs = w.rhs;
+    std::vector<double>& internal_impulses = w.internal_impulses;
+    rhs.resize(3 * nc);
     const geometry::mat2 to_frame = geometry::rotation(-g.phi_mid);
     for (std::size_t k = 0; k < nc; ++k) {
       const body::body_index c = g.cells[k];
@@ -728,12 +793,12 @@ class rigid_fragments {
       const geometry::vec2 force(bodies.mass(c) * (v.vx - f.vx) - external_[3 * c],
                                  bodies.mass(c) * (v.vy - f.vy) - external_[3 * c + 1]);
       const geometry::vec2 local = to_frame * force;
-      rhs_[3 * k] = local.x();
-      rhs_[3 * k + 1] = local.y();
-      rhs_[3 * k + 2] = bodies.inertia(c) * (v.omega - f.omega) - external_[3 * c + 2];
+      rhs[3 * k] = local.x();
+      rhs[3 * k + 1] = local.y();
+      rhs[3 * k + 2] = bodies.inertia(c) * (v.omega - f.omega) - external_[3 * c + 2];
     }
-    internal_impulses_.resize(2 * g.points.size());
-    g.balance.solve(rhs_, internal_impulses_);
+    internal_impulses.resize(2 * g.points.size());
+    g.balance.solve(rhs, internal_impulses);
     for (std::size_t k = 0; k < g.points.size(); ++k) {
       const std::uint32_t a = glue_row_[g.points[k]];
       const contact_row& c = s.rows[a];
@@ -741,7 +806,7 @@ class rigid_fragments {
       p.w_tt = c.w_tt;
       p.w_tn = c.w_tn;
       p.w_nn = c.w_nn;
-      const double rt = internal_impulses_[2 * k], rn = internal_impulses_[2 * k + 1];
+      const double rt = internal_impulses[2 * k], rn = internal_impulses[2 * k + 1];
       p.b_t = -(c.w_tt * rt + c.w_tn * rn);
       p.b_n = -(c.w_tn * rt + c.w_nn * rn);
       p.gap = c.gap;
@@ -775,8 +840,8 @@ class rigid_fragments {
     }
     for (std::size_t k = 0; k < g.points.size(); ++k) {
       const std::uint32_t a = glue_row_[g.points[k]];
-      s.rows[a].r_t = internal_impulses_[2 * k];
-      s.rows[a].r_n = internal_impulses_[2 * k + 1];
+      s.rows[a].r_t = internal_impulses[2 * k];
+      s.rows[a].r_n = internal_impulses[2 * k + 1];
       s.status[a] = laws::contact_status::stick;
     }
     return true;
@@ -790,9 +855,8 @@ class rigid_fragments {
   // minimum-norm test: a locked fragment's internal displacements do not change.
   template <laws::ContactLaw Law>
   bool feasible(const fragment_step<typename Law::point_state>& s, const Law& law, group& g, double theta_h,
-                double time_step, double impulse_floor, double velocity_floor, fragment_report& report) {
-    if (local_velocities_.size() != s.velocities.size())
-      local_velocities_.assign(s.velocities.begin(), s.velocities.end());
+                double time_step, double impulse_floor, double velocity_floor, check_workspace& w,
+                std::uint32_t& sweeps) {
     for (const body::body_index c : g.cells) {
       body::body_velocity v = s.free_velocities[c];
       v.vx += v.inv_mass * external_[3 * c];
@@ -800,14 +864,14 @@ class rigid_fragments {
       v.omega += v.inv_inertia * external_[3 * c + 2];
       local_velocities_[c] = v;
     }
-    local_active_.clear();
-    saved_shift_.clear();
+    w.local_active.clear();
+    w.saved_shift.clear();
     const std::uint32_t g_index = static_cast<std::uint32_t>(&g - groups_.data());
     for (std::uint32_t k = internal_start_[g_index]; k < internal_start_[g_index + 1]; ++k) {
       const std::uint32_t a = internal_rows_[k];
-      local_active_.push_back(a);
+      w.local_active.push_back(a);
       contact_row& c = s.rows[a];
-      saved_shift_.push_back(c.shift);
+      w.saved_shift.push_back(c.shift);
       c.shift = {0, 0};
       apply_impulse(c, local_velocities_[c.i], local_velocities_[c.j], c.r_t, c.r_n);
     }
@@ -815,14 +879,14 @@ class rigid_fragments {
     tight.tolerance = params_.check_tolerance;
     tight.max_iterations = params_.check_max_iterations;
     const solve_report r = nlgs_solve<Law, sweep::forward>(
-        s.rows, s.states, s.status, local_active_, local_velocities_, law, forward_, theta_h, time_step,
-        tight, impulse_floor, velocity_floor, local_work_);
-    report.exact_sweeps += static_cast<std::uint32_t>(r.iterations);
+        s.rows, s.states, s.status, w.local_active, local_velocities_, law, w.order, theta_h, time_step,
+        tight, impulse_floor, velocity_floor, w.work);
+    sweeps = static_cast<std::uint32_t>(r.iterations);
     bool stuck = r.converged;
-    for (std::size_t k = 0; k < local_active_.size(); ++k) {
-      const std::uint32_t a = local_active_[k];
+    for (std::size_t k = 0; k < w.local_active.size(); ++k) {
+      const std::uint32_t a = w.local_active[k];
       if (is_flowing(s.status[a])) stuck = false;
-      s.rows[a].shift = saved_shift_[k];
+      s.rows[a].shift = w.saved_shift[k];
     }
     return stuck;
   }
@@ -860,13 +924,12 @@ class rigid_fragments {
   std::vector<std::uint32_t> reduced_index_;  // packed row -> row
   std::vector<std::uint32_t> reduced_active_;
   std::vector<body::body_velocity> reduced_velocities_;
-  std::vector<double> external_, rhs_, internal_impulses_;
+  std::vector<double> external_;
   std::vector<body::body_velocity> local_velocities_;
-  std::vector<std::uint32_t> local_active_;
-  std::vector<laws::velocity2> saved_shift_;
-  std::vector<laws::impulse2> warm_;  // per row: the step's warm-start impulse
-  nlgs_workspace local_work_;
-  sweep::forward forward_;
+  std::vector<laws::impulse2> warm_;         // per row: the step's warm-start impulse
+  std::vector<std::uint32_t> to_check_;      // the locked fragments of this round's checks
+  std::vector<check_outcome> outcome_;       // per entry of to_check_
+  std::vector<check_workspace> check_work_;  // per thread of the checks
 };
 
 }  // namespace cdbcm::solver

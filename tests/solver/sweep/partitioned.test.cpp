@@ -66,6 +66,46 @@ cdbcm::simulation<Config> make_wall(typename Config::sweep_order order, int nx, 
   return sim;
 }
 
+// Rigid fragments (numerics.fragments = rigid): `walls` separate walls of 3 x 2 bonded squares
+// on the plane, each one fragment, and a heavy square falling on each from its own height, so
+// that over the steps some fragments stay locked and pass their checks while others are hit,
+// fail them and unlock.
+wall_simulation make_fragment_walls(partitioned order, int walls) {
+  cdbcm::simulation_parameters p;
+  p.time_step = 1e-4;
+  p.alert_distance = 1e-4;
+  p.verlet_skin = 1e-3;
+  p.solver.tolerance = 1e-6;
+  p.solver.max_iterations = 200;
+  p.seed = 7;
+  p.fragments.mode = cdbcm::solver::fragment_mode::rigid;
+  p.fragments.relock_steps = 3;
+  wall_simulation sim(p, cdbcm::laws::bonded_cell<>{.c_n = 2e3, .beta = 1, .epsilon = 1e-6, .mu = 0.4}, {},
+                      order);
+  sim.add_plane(cdbcm::body::plane_wall{{0, 0}, {0, 1}, {0, 0}});
+  constexpr int nx = 3, ny = 2;
+  for (int w = 0; w < walls; ++w) {
+    const double x0 = w * (nx + 1) * side;
+    const auto first = static_cast<body_index>(sim.bodies().size());
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x)
+        sim.add_body(cdbcm::testing::rectangle(side, side, {x0 + (x + 0.5) * side, (y + 0.5) * side}), 2000);
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const auto b = static_cast<body_index>(first + y * nx + x);
+        if (x + 1 < nx)
+          sim.add_bond(b, b + 1, {x0 + (x + 1) * side, y * side}, {x0 + (x + 1) * side, (y + 1) * side});
+        if (y + 1 < ny)
+          sim.add_bond(b, b + nx, {x0 + x * side, (y + 1) * side}, {x0 + (x + 1) * side, (y + 1) * side});
+      }
+  }
+  for (int w = 0; w < walls; ++w)
+    sim.add_body(cdbcm::testing::rectangle(
+                     side, side, {w * (nx + 1) * side + 2.2 * side, (ny + 0.6 + 0.4 * w) * side}, 0.2),
+                 8000, {0, -3});
+  return sim;
+}
+
 wall_simulation make_wall(std::uint32_t parts, int nx, int ny) {
   return make_wall(partitioned{parts}, nx, ny);
 }
@@ -264,6 +304,30 @@ TEST_SUITE("solver/sweep/partitioned") {
     const auto one = with(1);
     CHECK(bitwise_equal(one, with(2)));
     CHECK(bitwise_equal(one, with(0)));
+  }
+
+  TEST_CASE("with rigid fragments, the internal checks on one or two threads give the same bits") {
+    // The checks of the locked fragments run on the parallel sweep's threads (they share no point);
+    // here over 12 fragments that pass their minimum-norm test, need the feasibility solve or unlock.
+    const auto with = [](int threads, cdbcm::solver::fragment_report* total) {
+      auto sim = make_fragment_walls(partitioned{2, true, threads}, 12);
+      for (int k = 0; k < 60; ++k) {
+        const auto r = sim.step().fragments;
+        if (!total) continue;
+        total->checks += r.checks;
+        total->exact_checks += r.exact_checks;
+        total->unlocks += r.unlocks;
+        total->relocks += r.relocks;
+      }
+      return snapshot(sim);
+    };
+    cdbcm::solver::fragment_report one_report;
+    const auto one = with(1, &one_report);
+    CHECK(one_report.checks > 12 * 20);  // most fragments locked in most steps
+    CHECK(one_report.exact_checks > 0);  // some minimum-norm tests fail
+    CHECK(one_report.unlocks > 0);       // and some fragments are hit hard enough to deform
+    CHECK(bitwise_equal(one, with(2, nullptr)));
+    CHECK(bitwise_equal(one, with(0, nullptr)));
   }
 
   TEST_CASE("partitioned sweeps solve a static wall: the plane carries its weight, nothing moves") {

@@ -23,4 +23,14 @@ inline int max_threads() {
 #endif
 }
 
+/// This thread's number in the innermost parallel region (omp_get_thread_num), 0 outside one and
+/// without OpenMP.
+inline int thread_index() {
+#if defined(_OPENMP)
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
 }  // namespace cdbcm::solver::detail
