@@ -40,15 +40,21 @@ struct selectable_config : bonded_config {
 
 constexpr double side = 1e-2;
 
-template <class Config = bonded_config>
-cdbcm::simulation<Config> make_wall(typename Config::sweep_order order, int nx, int ny) {
+// The wall scenes' step: h = 1e-4 s, tolerance 1e-6 with `max_iterations` sweeps at most.
+cdbcm::simulation_parameters wall_parameters(int max_iterations) {
   cdbcm::simulation_parameters p;
   p.time_step = 1e-4;
   p.alert_distance = 1e-4;
   p.verlet_skin = 1e-3;
   p.solver.tolerance = 1e-6;
-  p.solver.max_iterations = 100;
+  p.solver.max_iterations = max_iterations;
   p.seed = 7;
+  return p;
+}
+
+template <class Config = bonded_config>
+cdbcm::simulation<Config> make_wall(typename Config::sweep_order order, int nx, int ny) {
+  const cdbcm::simulation_parameters p = wall_parameters(100);
   cdbcm::simulation<Config> sim(
       p, cdbcm::laws::bonded_cell<>{.c_n = 2e3, .beta = 1, .epsilon = 1e-6, .mu = 0.4}, {}, order);
   sim.add_plane(cdbcm::body::plane_wall{{0, 0}, {0, 1}, {0, 0}});
@@ -71,13 +77,7 @@ cdbcm::simulation<Config> make_wall(typename Config::sweep_order order, int nx, 
 // that over the steps some fragments stay locked and pass their checks while others are hit,
 // fail them and unlock.
 wall_simulation make_fragment_walls(partitioned order, int walls) {
-  cdbcm::simulation_parameters p;
-  p.time_step = 1e-4;
-  p.alert_distance = 1e-4;
-  p.verlet_skin = 1e-3;
-  p.solver.tolerance = 1e-6;
-  p.solver.max_iterations = 200;
-  p.seed = 7;
+  cdbcm::simulation_parameters p = wall_parameters(200);
   p.fragments.mode = cdbcm::solver::fragment_mode::rigid;
   p.fragments.relock_steps = 3;
   wall_simulation sim(p, cdbcm::laws::bonded_cell<>{.c_n = 2e3, .beta = 1, .epsilon = 1e-6, .mu = 0.4}, {},
