@@ -358,4 +358,22 @@ if(CDBCM_BUILD_APPS AND CDBCM_PYTHON3)
                    ball_number_7)
   set_tests_properties(mill_sweep/unknown_case_rejected PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "unknown case.s. ball_number_7")
+  # --seeds: one case over two seeds, each in its CASE_seedS folder, then the seed band drawn.
+  add_test(NAME mill_sweep/one_case_two_seeds
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/mill_sweep.py" --program $<TARGET_FILE:cdbcm-mill>
+                   --jobs 2 --output-root "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_seeds" --seeds 3-4
+                   --set drum.revolutions=0.003 --set output.samples=3 --set output.vtk_interval=0
+                   "${PROJECT_SOURCE_DIR}/studies/reduced/demo_ball_number_1.json")
+  set_tests_properties(mill_sweep/one_case_two_seeds PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "done +demo_ball_number_1_seed[34].*done +demo_ball_number_1_seed[34].*plot_run_groups: wrote .*seed_groups.png")
+  add_test(NAME mill_sweep/seeds_slurm_script
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/mill_sweep.py" --program $<TARGET_FILE:cdbcm-mill>
+                   --output-root "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_slurm_seeds" --seeds 1,3-4
+                   --slurm "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_seeds.sbatch" ball_number_10 ball_number_20)
+  set_tests_properties(mill_sweep/seeds_slurm_script PROPERTIES LABELS mill PASS_REGULAR_EXPRESSION "runs 6 array tasks")
+  add_test(NAME mill_sweep/bad_seeds_rejected
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/mill_sweep.py" --program $<TARGET_FILE:cdbcm-mill>
+                   --seeds 4-2 ball_number_10)
+  set_tests_properties(mill_sweep/bad_seeds_rejected PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "--seeds: expected seeds like 1-4 or 1,3,5, got '4-2'")
 endif()

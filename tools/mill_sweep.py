@@ -4,13 +4,20 @@ own folder under --output-root, then overlays their curves (tools/plot_mill.py).
 writes a Slurm job-array script that runs the same cases on a cluster instead.
 
 Usage:
-  mill_sweep.py [--program PATH] [--output-root DIR] [--jobs N] [--set key=value]... CASES...
-  mill_sweep.py --slurm FILE [--program PATH] [--output-root DIR] [--set key=value]... CASES...
+  mill_sweep.py [--program PATH] [--output-root DIR] [--jobs N] [--seeds LIST] [--set key=value]... CASES...
+  mill_sweep.py --slurm FILE [--program PATH] [--output-root DIR] [--seeds LIST] [--set key=value]... CASES...
 
 CASES are preset names (cdbcm-mill --list-presets), the groups `ball_size` (the five ball sizes),
 `ball_number` (the five ball numbers) and `all` (both studies), or JSON config files (read on top
 of --base-preset, default demo; the case is named after the file).
+
+With --seeds (for example `--seeds 1-4` or `--seeds 1,3,5`) every case runs once per seed, in the
+folder CASE_seedS with `--set seed=S`, and besides the overlay of every run the script draws each
+case's seed mean and band (tools/plot_run_groups.py: <d>/<d0>, S/S0 and the broken points against
+revolutions) into OUTPUT_ROOT/seed_groups.png and compares the cases' final statistics by seed
+scatter (tools/compare_runs.py).
 """
+import argparse
 import os
 import shlex
 import subprocess
@@ -36,18 +43,47 @@ def expand(cases):
     return out
 
 
-def case_name(case):
+def base_name(case):
     return os.path.splitext(os.path.basename(case))[0] if case.endswith(".json") else case
 
 
-def command(program, preset, root, overrides, base="demo"):
+def case_name(case):
+    """A job is a case (preset or config file) or a (case, seed) pair; its folder name."""
+    if isinstance(case, tuple):
+        return f"{base_name(case[0])}_seed{case[1]}"
+    return base_name(case)
+
+
+def seed_list(text):
+    """argparse type for --seeds: comma-separated integers and ranges A-B, each seed >= 0."""
+    seeds = []
+    for item in text.split(","):
+        try:
+            if "-" in item:
+                a, b = (int(x) for x in item.split("-", 1))
+                if a > b:
+                    raise ValueError
+                seeds += range(a, b + 1)
+            else:
+                seeds.append(int(item))
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected seeds like 1-4 or 1,3,5, got '{text}'") from None
+    if any(s < 0 for s in seeds):
+        raise argparse.ArgumentTypeError(f"seeds must be >= 0, got '{text}'")
+    return list(dict.fromkeys(seeds))
+
+
+def command(program, job, root, overrides, base="demo"):
+    preset, seed = job if isinstance(job, tuple) else (job, None)
     if preset.endswith(".json"):
         cmd = [program, "--preset", base, "--config", os.path.abspath(preset)]
     else:
         cmd = [program, "--preset", preset]
-    cmd += ["--output-dir", os.path.join(root, case_name(preset))]
+    cmd += ["--output-dir", os.path.join(root, case_name(job))]
     for o in overrides:
         cmd += ["--set", o]
+    if seed is not None:
+        cmd += ["--set", f"seed={seed}"]  # last, so that it wins over a --set seed=
     return cmd
 
 
@@ -68,6 +104,7 @@ def write_slurm(path, program, root, presets, overrides, base):
         cmd = " ".join(shlex.quote(a) for a in command(program, preset, root, overrides, base))
         lines.append(f"  {k}) exec {cmd} ;;")
     lines += ["  *) echo \"no case $SLURM_ARRAY_TASK_ID\" >&2; exit 2 ;;", "esac"]
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
     os.chmod(path, 0o755)
@@ -81,13 +118,13 @@ def run_all(program, root, presets, overrides, jobs, base):
     start = time.time()
     while pending or running:
         while pending and len(running) < jobs:
-            preset = pending.pop(0)
+            preset = pending.pop(0)  # a case, or a (case, seed) pair
             os.makedirs(os.path.join(root, case_name(preset)), exist_ok=True)
             log = open(os.path.join(root, case_name(preset), "run.log"), "w")
             proc = subprocess.Popen(command(program, preset, root, overrides, base), stdout=log,
                                     stderr=subprocess.STDOUT)
             running[proc] = (preset, log, time.time())
-            print(f"[{time.time() - start:7.0f} s] started  {preset}", flush=True)
+            print(f"[{time.time() - start:7.0f} s] started  {case_name(preset)}", flush=True)
         done = [p for p in running if p.poll() is not None]
         for proc in done:
             preset, log, t0 = running.pop(proc)
@@ -111,16 +148,20 @@ def main():
     parser.add_argument("--set", action="append", default=[], dest="overrides")
     parser.add_argument("--base-preset", default="demo", help="preset under the JSON config cases")
     parser.add_argument("--slurm", help="write a Slurm job-array script to this file instead of running")
+    parser.add_argument("--seeds", type=seed_list, default=None, metavar="LIST",
+                        help="run every case once per seed (1-4, or 1,3,5) in CASE_seedS folders")
     args = parser.parse_args()
-    presets = expand(args.cases)
+    cases = expand(args.cases)
     if args.jobs < 1:
         sys.exit(f"mill_sweep: --jobs must be >= 1, got {args.jobs}")
     if not os.access(args.program, os.X_OK):
         sys.exit(f"mill_sweep: program '{args.program}' not found or not executable (build the cdbcm-mill target)")
     known = subprocess.run([args.program, "--list-presets"], capture_output=True, text=True, check=True).stdout.split()
-    unknown = [p for p in presets if p not in known and not (p.endswith(".json") and os.path.exists(p))]
+    unknown = [p for p in cases if p not in known and not (p.endswith(".json") and os.path.exists(p))]
     if unknown:
         sys.exit(f"mill_sweep: unknown case(s) {', '.join(unknown)}; known: {', '.join(known + list(GROUPS))}")
+    # Seed-major order: with fewer jobs than runs, every case has its first seeds done early.
+    presets = [(c, s) for s in args.seeds for c in cases] if args.seeds else cases
     if args.slurm:
         write_slurm(args.slurm, os.path.abspath(args.program), os.path.abspath(args.output_root), presets,
                     args.overrides, args.base_preset)
@@ -131,6 +172,15 @@ def main():
     if ok:
         subprocess.run([sys.executable, os.path.join(HERE, "plot_mill.py"), "--out", args.output_root] +
                        [os.path.join(args.output_root, case_name(p)) for p in ok], check=False)
+    if args.seeds and ok:
+        done = [c for c in cases if any(p[0] == c for p in ok)]
+        groups = []
+        for c in done:
+            groups += ["--group", f"{base_name(c)}={os.path.join(args.output_root, base_name(c))}_seed*"]
+        subprocess.run([sys.executable, os.path.join(HERE, "plot_run_groups.py"), "--output",
+                        os.path.join(args.output_root, "seed_groups.png")] + groups, check=False)
+        if len(done) > 1:
+            subprocess.run([sys.executable, os.path.join(HERE, "compare_runs.py")] + groups, check=False)
     if failed:
         sys.exit(f"mill_sweep: {len(failed)} case(s) failed: {', '.join(failed)}")
 

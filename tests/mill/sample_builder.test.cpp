@@ -63,6 +63,29 @@ TEST_CASE("the same seed builds the same sample, another seed another") {
   CHECK(other.report.powder_area != a.report.powder_area);
 }
 
+TEST_CASE("the settled sample does not depend on the run's solver tolerance or sweep cap") {
+  // A study of the run's numerics must compare runs on the same samples: the settling solves at
+  // its own tolerance and cap (mill::settle_tolerance, settle_max_iterations).
+  mill::mill_config c = small_mill();
+  c.output.settle_max_time = 0.06;
+  c.numerics.tolerance = 1e-3;
+  c.numerics.max_iterations = 50;
+  const auto loose = mill::build_sample(c);
+  c.numerics.tolerance = 1e-5;
+  c.numerics.max_iterations = 5000;
+  const auto tight = mill::build_sample(c);
+  REQUIRE(loose.report.settle_steps > 0);
+  CHECK(loose.report.settle_steps == tight.report.settle_steps);
+  REQUIRE(loose.sim.bodies().size() == tight.sim.bodies().size());
+  bool same = true;
+  for (body::body_index k = 0; k < loose.sim.bodies().size(); ++k)
+    same = same && loose.sim.bodies().position(k) == tight.sim.bodies().position(k);
+  CHECK(same);
+  // The run itself keeps its own numerics.
+  CHECK(tight.sim.parameters().solver.tolerance == 1e-5);
+  CHECK(tight.sim.parameters().solver.max_iterations == 5000);
+}
+
 TEST_CASE("balls or powder that cannot fit are refused with the quantity and the shortfall") {
   const auto refused = [](const mill::mill_config& c, const std::string& key) {
     try {

@@ -88,6 +88,11 @@ struct mill_sample {
   build_report report;                  ///< what was built
 };
 
+/// Tolerance of the settling's solve (velocity norm, as numerics.tolerance), whatever the run's.
+inline constexpr double settle_tolerance = 1e-4;
+/// Sweep cap of the settling's solve, whatever the run's.
+inline constexpr int settle_max_iterations = 200;
+
 /// Simulation parameters of the run from the config's numerics.
 inline simulation_parameters run_parameters(const mill_config& c) {
   simulation_parameters p;
@@ -235,7 +240,12 @@ requires laws::BondingLaw<typename C::contact_law> mill_sample<C> build_sample_w
   sp.time_step = std::max(c.numerics.time_step, 1e-4);
   sp.alert_distance = std::max(c.numerics.alert_distance, 0.1 * c.powder.d_min);
   sp.verlet_skin = std::max(c.numerics.verlet_skin, 0.25 * c.powder.d_min);
-  sp.solver.max_iterations = std::min(c.numerics.max_iterations, 200);
+  // The settling prepares a bed at rest; its solve does not depend on the run's numerics, so that a
+  // study of the run's tolerance, cap or solver compares runs on the same samples (for a given seed
+  // and scene). 1e-4 is the paper-run tolerance (docs/validation.md, "The solver tolerance changes
+  // the breakage"); the cap of 200 sweeps keeps the settling short.
+  sp.solver.tolerance = settle_tolerance;
+  sp.solver.max_iterations = settle_max_iterations;
   sp.solver.method = solver::solver_method::nlgs;  // the settling's own solve, whatever the run's
   laws::signorini_coulomb settle_law;
   settle_law.mu = c.material.mu;
