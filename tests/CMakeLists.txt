@@ -364,8 +364,17 @@ if(CDBCM_BUILD_APPS AND CDBCM_PYTHON3)
                    --jobs 2 --output-root "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_seeds" --seeds 3-4
                    --set drum.revolutions=0.003 --set output.samples=3 --set output.vtk_interval=0
                    "${PROJECT_SOURCE_DIR}/studies/reduced/demo_ball_number_1.json")
-  set_tests_properties(mill_sweep/one_case_two_seeds PROPERTIES LABELS mill
+  set_tests_properties(mill_sweep/one_case_two_seeds PROPERTIES LABELS mill FIXTURES_SETUP mill_sweep_seeds
                        PASS_REGULAR_EXPRESSION "done +demo_ball_number_1_seed[34].*done +demo_ball_number_1_seed[34].*plot_run_groups: wrote .*seed_groups.png")
+  # The same sweep again with --skip-completed runs nothing and still draws the figures.
+  add_test(NAME mill_sweep/skip_completed
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/mill_sweep.py" --program $<TARGET_FILE:cdbcm-mill>
+                   --jobs 2 --output-root "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_seeds" --seeds 3-4 --skip-completed
+                   --set drum.revolutions=0.003 --set output.samples=3 --set output.vtk_interval=0
+                   "${PROJECT_SOURCE_DIR}/studies/reduced/demo_ball_number_1.json")
+  set_tests_properties(mill_sweep/skip_completed PROPERTIES LABELS mill FIXTURES_REQUIRED mill_sweep_seeds
+                       PASS_REGULAR_EXPRESSION "skipped +demo_ball_number_1_seed3.*skipped +demo_ball_number_1_seed4.*plot_run_groups: wrote"
+                       FAIL_REGULAR_EXPRESSION "started")
   add_test(NAME mill_sweep/seeds_slurm_script
            COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/mill_sweep.py" --program $<TARGET_FILE:cdbcm-mill>
                    --output-root "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_slurm_seeds" --seeds 1,3-4

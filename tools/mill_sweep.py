@@ -16,8 +16,13 @@ folder CASE_seedS with `--set seed=S`, and besides the overlay of every run the 
 case's seed mean and band (tools/plot_run_groups.py: <d>/<d0>, S/S0 and the broken points against
 revolutions) into OUTPUT_ROOT/seed_groups.png and compares the cases' final statistics by seed
 scatter (tools/compare_runs.py).
+
+With --skip-completed a run whose folder already holds a completed run (its summary.json says
+"completed": true) is not run again, so that an interrupted sweep restarts where it stopped. The
+folder is trusted to hold the same case: give the same options as the first time.
 """
 import argparse
+import json
 import os
 import shlex
 import subprocess
@@ -110,9 +115,23 @@ def write_slurm(path, program, root, presets, overrides, base):
     os.chmod(path, 0o755)
 
 
-def run_all(program, root, presets, overrides, jobs, base):
+def completed(root, job):
+    """Whether the folder of job holds a completed run (summary.json's "completed")."""
+    try:
+        with open(os.path.join(root, case_name(job), "summary.json")) as f:
+            return json.load(f).get("completed") is True
+    except (OSError, ValueError):
+        return False
+
+
+def run_all(program, root, presets, overrides, jobs, base, skip_completed=False):
     os.makedirs(root, exist_ok=True)
     pending = list(presets)
+    if skip_completed:
+        for job in [p for p in pending if completed(root, p)]:
+            print(f"[      0 s] skipped  {case_name(job)} (completed in {os.path.join(root, case_name(job))})",
+                  flush=True)
+            pending.remove(job)
     running = {}
     failed = []
     start = time.time()
@@ -150,6 +169,8 @@ def main():
     parser.add_argument("--slurm", help="write a Slurm job-array script to this file instead of running")
     parser.add_argument("--seeds", type=seed_list, default=None, metavar="LIST",
                         help="run every case once per seed (1-4, or 1,3,5) in CASE_seedS folders")
+    parser.add_argument("--skip-completed", action="store_true",
+                        help="do not run again a case whose folder holds a completed run")
     args = parser.parse_args()
     cases = expand(args.cases)
     if args.jobs < 1:
@@ -167,7 +188,8 @@ def main():
                     args.overrides, args.base_preset)
         print(f"wrote {args.slurm}: sbatch {args.slurm} runs {len(presets)} array tasks")
         return
-    failed = run_all(args.program, args.output_root, presets, args.overrides, args.jobs, args.base_preset)
+    failed = run_all(args.program, args.output_root, presets, args.overrides, args.jobs, args.base_preset,
+                     args.skip_completed)
     ok = [p for p in presets if p not in failed]
     if ok:
         subprocess.run([sys.executable, os.path.join(HERE, "plot_mill.py"), "--out", args.output_root] +

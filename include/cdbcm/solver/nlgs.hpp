@@ -14,7 +14,8 @@
 // With a sweep order that models sweep::ParallelSweepOrder (sweep/partitioned.hpp, or a run-time
 // choice that is parallel now: sweep::sweeps_in_parts) each sweep visits the policy's parts concurrently
 // under OpenMP (parts share no movable body, so no two threads touch the same velocity; immovable bodies such
-// as the walls' ground slot are read but never written), then its boundary points on one thread. The
+// as the walls' ground slot are read but never written), then its boundary parts concurrently where the
+// order splits its boundary, and the rest of the boundary on one thread. The
 // convergence sums are combined in part order, never in thread order, so the result depends on the parts
 // only. Without OpenMP the same loop runs serially and gives the same bits.
 
@@ -226,7 +227,9 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
     if (in_parts) {
       order.partition(rows, active, bodies);
       const std::uint32_t parts = order.parts();
-      work.part_sums.resize(parts);
+      std::uint32_t boundary_parts = 0;
+      if constexpr (sweep::SplitsBoundary<Sweep>) boundary_parts = order.boundary_parts();
+      work.part_sums.resize(parts + boundary_parts);
       // The sweeps work on a copy of the velocities with one body per cache line (line_velocity);
       // same values, same arithmetic, same bits.
       work.lines.resize(bodies.size());
@@ -248,10 +251,11 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
         if constexpr (requires { order.thread_choice(); }) threads = order.thread_choice().choose(available);
         const auto started = std::chrono::steady_clock::now();
         // One parallel region per segment (one thread: no team, the same loop); per sweep a
-        // barrier after the parts and one after the boundary (the end of `single`), which also
-        // publishes `stop` to every thread. Parts are handed out one at a time: with more parts
-        // than threads, a thread that the system holds back delays the sweep by one part, not by
-        // a fixed share of it.
+        // barrier after the parts, one after the boundary parts (optional requirement (12)) and
+        // one after the remainder of the boundary (the end of `single`), which also publishes
+        // `stop` to every thread. Parts are handed out one at a time: with more parts than
+        // threads, a thread that the system holds back delays the sweep by one part, not by a
+        // fixed share of it.
         CDBCM_OMP(parallel num_threads(threads) if (threads > 1))
         for (int sweep = first; sweep < last && !stop; ++sweep) {
           const bool measure = checked(sweep) && (!by_velocity || sweep > 0);
@@ -260,6 +264,12 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
           for (int k = 0; k < static_cast<int>(parts); ++k)
             work.part_sums[k] =
                 lined.template run<true>(order.part(static_cast<std::uint32_t>(k), sweep), measure, record);
+          if constexpr (sweep::SplitsBoundary<Sweep>) {
+            CDBCM_OMP(for schedule(dynamic, 1))
+            for (int q = 0; q < static_cast<int>(boundary_parts); ++q)
+              work.part_sums[parts + q] = lined.template run<true>(
+                  order.boundary_part(static_cast<std::uint32_t>(q), sweep), measure, record);
+          }
           CDBCM_OMP(single) {
             detail::sweep_sums total;
             for (const detail::sweep_sums& s : work.part_sums) {

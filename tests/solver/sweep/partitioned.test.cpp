@@ -186,19 +186,37 @@ TEST_SUITE("solver/sweep/partitioned") {
           }
         }
       }
-      const auto boundary = order.boundary(0);
-      for (const std::uint32_t a : boundary) {
+      // The boundary: its parts share no movable body with each other, the remainder is the rest.
+      REQUIRE(order.boundary_parts() == parts);
+      std::vector<int> boundary_owner(sim.bodies().size() + 1, -1);
+      std::size_t in_boundary = 0;
+      for (std::uint32_t q = 0; q < parts; ++q)
+        for (const std::uint32_t a : order.boundary_part(q, 0)) {
+          seen.insert(a);
+          ++in_boundary;
+          for (const body_index b : {rows[a].i, rows[a].j}) {
+            // A boundary point joins two parts: both its bodies are movable.
+            CHECK(b != ground);
+            CHECK((boundary_owner[b] == -1 || boundary_owner[b] == static_cast<int>(q)));
+            boundary_owner[b] = static_cast<int>(q);
+          }
+        }
+      const auto remainder = order.boundary(0);
+      for (const std::uint32_t a : remainder) {
         seen.insert(a);
-        // A boundary point joins two parts: both its bodies are movable and owned differently.
+        ++in_boundary;
         CHECK(rows[a].i != ground);
         CHECK(rows[a].j != ground);
       }
       CHECK(std::multiset<std::uint32_t>(active.begin(), active.end()) == seen);
-      if (parts == 1) CHECK(boundary.empty());
+      if (parts == 1) CHECK(in_boundary == 0);
       // A compact cut: the parts are balanced and the boundary is a thin front (a 40 x 20 grid
       // cut across needs about 20 bodies' worth of points, 4 per bonded side).
       CHECK(static_cast<double>(smallest) > 0.7 * static_cast<double>(largest));
-      CHECK(boundary.size() <= 0.05 * static_cast<double>(active.size()) * (parts - 1) + 0.5);
+      CHECK(in_boundary <= 0.05 * static_cast<double>(active.size()) * (parts - 1) + 0.5);
+      // The front cut again is a handful of points: one or two bonded sides per cut.
+      MESSAGE("parts ", parts, ": boundary ", in_boundary, ", remainder ", remainder.size());
+      CHECK(remainder.size() <= 8 * (parts - 1));
     }
   }
 
@@ -215,6 +233,10 @@ TEST_SUITE("solver/sweep/partitioned") {
       for (int sweep = 0; sweep < 3; ++sweep) {
         for (std::uint32_t k = 0; k < 2; ++k) {
           const auto p = order.part(k, sweep);
+          out.insert(out.end(), p.begin(), p.end());
+        }
+        for (std::uint32_t q = 0; q < 2; ++q) {
+          const auto p = order.boundary_part(q, sweep);
           out.insert(out.end(), p.begin(), p.end());
         }
         const auto b = order.boundary(sweep);

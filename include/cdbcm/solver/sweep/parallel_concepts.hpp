@@ -36,6 +36,10 @@ namespace cdbcm::solver::sweep {
 /// (11) order.thread_choice() -> sweep::thread_tuner& (sweep/thread_tuner.hpp): the solver asks it
 ///      for the thread count of each segment of a solve and reports the time the segment took.
 ///      Without the member every available thread is used.
+/// (12) order.boundary_parts() -> std::uint32_t Q and order.boundary_part(q, sweep), q in [0, Q):
+///      the boundary split once more into Q sets that share no movable body with each other,
+///      swept concurrently after the parts and before boundary(sweep), which then returns only
+///      the points in none of them. Without the members the whole boundary is boundary(sweep).
 template <class S>
 concept ParallelSweepOrder = SweepOrder<S> &&
     requires(S& order, const S& c, std::span<const contact_row> rows, std::span<const std::uint32_t> active,
@@ -44,6 +48,13 @@ concept ParallelSweepOrder = SweepOrder<S> &&
   { c.parts() } -> std::convertible_to<std::uint32_t>;
   { order.part(k, sweep) } -> std::convertible_to<std::span<const std::uint32_t>>;
   { order.boundary(sweep) } -> std::convertible_to<std::span<const std::uint32_t>>;
+};
+
+/// Whether `order` splits its boundary into concurrent sets (optional requirement (12)).
+template <class S>
+concept SplitsBoundary = requires(S& order, const S& c, std::uint32_t q, int sweep) {
+  { c.boundary_parts() } -> std::convertible_to<std::uint32_t>;
+  { order.boundary_part(q, sweep) } -> std::convertible_to<std::span<const std::uint32_t>>;
 };
 
 /// Whether `order` sweeps in parts: a ParallelSweepOrder whose optional parallel() (requirement

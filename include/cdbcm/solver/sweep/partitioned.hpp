@@ -5,18 +5,24 @@
 // front of the graph (O(sqrt N) points in a 2D packing: 2.5 % of them in the 1.1e4-cell packing
 // with P = 2, 12 % with P = 8). Points between bodies of one part (or one part and an immovable
 // body such as the walls' ground slot) belong to that part; the parts share no movable body and
-// are swept concurrently; the points across the cuts form the boundary, swept after the parts by
-// one thread. Inside each part and the boundary the points are shuffled afresh every sweep, with
-// one generator per part seeded from the step seed (the paper's shuffled sweeps, per part), or
-// kept in storage order with shuffle = false.
+// are swept concurrently; the points across the cuts form the boundary, swept after the parts.
+// The boundary is cut once more in the same way, into P boundary parts over the bodies its points
+// join (the cut is a front of the graph, so a breadth-first order runs along it and its own cut is
+// a handful of points): the boundary parts share no movable body and are swept concurrently too,
+// and only the points across this second cut (the remainder) are swept by one thread. In the
+// 1.1e4-cell mill's reduced problem with P = 2 the boundary is 4.3-4.5 % of the points; swept by
+// one thread it capped two threads at 1.90 times one. Inside each part, boundary part and the
+// remainder the points are shuffled afresh every sweep, with one generator per set seeded from the
+// step seed (the paper's shuffled sweeps, per set), or kept in storage order with shuffle = false.
 //
 // A colouring of points by their two bodies would need at least as many colours, hence
 // barriers, as the largest number of points on one body: about 190 on a 15 mm ball among
-// 0.5 mm cells, i.e. 190 synchronisations per sweep with a handful of points each. Two parts
-// need two per sweep.
+// 0.5 mm cells, i.e. 190 synchronisations per sweep with a handful of points each. The parts,
+// the boundary parts and the remainder need three per sweep.
 //
 // Determinism: the parts, their orders and the way nlgs_solve combines the convergence sums
-// (part 0, 1, ..., P-1, then the boundary) depend only on P and the seed: a run is bitwise
+// (part 0, 1, ..., P-1, boundary part 0, ..., P-1, then the remainder) depend only on P and the
+// seed: a run is bitwise
 // identical for a given P whatever the number of threads (OMP_NUM_THREADS), with or without
 // OpenMP. Different P give different (equally valid) Gauss-Seidel orders.
 //
@@ -80,75 +86,36 @@ class partitioned {
     const auto movable = [&](body::body_index b) {
       return bodies[b].inv_mass != 0 || bodies[b].inv_inertia != 0;
     };
-
-    // Contact graph of the movable bodies in compressed rows; weight = its share of the active points.
-    head_.assign(n + 1, 0);
-    weight_.assign(n, 0);
-    for (const std::uint32_t a : active) {
-      const contact_row& c = rows[a];
-      const bool mi = movable(c.i), mj = movable(c.j);
-      // Weights in half points, so that a part's weight is twice the points it sweeps: a point
-      // between two movable bodies gives each one half, a point on one movable body (a wall, a
-      // kinematic body) gives it the whole point.
-      if (mi) weight_[c.i] += mj ? 1 : 2;
-      if (mj) weight_[c.j] += mi ? 1 : 2;
-      if (mi && mj) {
-        ++head_[c.i + 1];
-        ++head_[c.j + 1];
-      }
-    }
-    for (std::uint32_t b = 0; b < n; ++b) head_[b + 1] += head_[b];
-    neighbours_.resize(head_[n]);
-    fill_.assign(head_.begin(), head_.end() - 1);
-    for (const std::uint32_t a : active) {
-      const contact_row& c = rows[a];
-      if (!movable(c.i) || !movable(c.j)) continue;
-      neighbours_[fill_[c.i]++] = c.j;
-      neighbours_[fill_[c.j]++] = c.i;
-    }
-
-    // Breadth-first order of every component, each from a peripheral body (the last one reached
-    // by a first search from its lowest index), so that consecutive runs of the order are compact.
-    mark_.assign(n, unvisited);
-    order_.resize(n);
-    std::uint32_t ordered = 0;
-    std::uint64_t total_weight = 0;
-    for (body::body_index s = 0; s < n; ++s) {
-      if (mark_[s] != unvisited || !movable(s) || weight_[s] == 0) continue;
-      const std::uint32_t end = search(s, unvisited, probed, ordered);
-      const body::body_index peripheral = order_[end - 1];
-      search(peripheral, probed, placed, ordered);
-      for (std::uint32_t k = ordered; k < end; ++k) total_weight += weight_[order_[k]];
-      ordered = end;
-    }
-
-    // Consecutive runs of about total_weight / P points each.
-    part_of_.assign(n, no_part);
-    std::uint64_t running = 0;
-    std::uint32_t current = 0;
-    for (std::uint32_t k = 0; k < ordered; ++k) {
-      const body::body_index b = order_[k];
-      while (current + 1 < parts_ && running * parts_ >= (current + 1) * total_weight) ++current;
-      part_of_[b] = current;
-      running += weight_[b];
-    }
+    // The slot of a point under the cut in part_of_: its part, or `across` for a point across it.
+    const auto slot = [&](const contact_row& c, std::uint32_t across) {
+      const std::uint32_t pi = part_of_[c.i], pj = part_of_[c.j];
+      if (pi == no_part) return pj == no_part ? across : pj;
+      if (pj == no_part || pj == pi) return pi;
+      return across;
+    };
 
     // Points by part (counting sort, storage order kept inside a part); the boundary last.
-    offsets_.assign(parts_ + 2, 0);
-    const auto slot = [&](const contact_row& c) {
-      const std::uint32_t pi = part_of_[c.i], pj = part_of_[c.j];
-      if (pi == no_part) return pj == no_part ? parts_ : pj;
-      if (pj == no_part || pj == pi) return pi;
-      return parts_;  // across the cut
-    };
-    for (const std::uint32_t a : active) ++offsets_[slot(rows[a]) + 1];
+    cut(rows, active, n, movable);
+    offsets_.assign(2 * parts_ + 2, 0);
+    for (const std::uint32_t a : active) ++offsets_[slot(rows[a], parts_) + 1];
     for (std::uint32_t k = 0; k <= parts_; ++k) offsets_[k + 1] += offsets_[k];
     points_.resize(active.size());
-    fill_.assign(offsets_.begin(), offsets_.end() - 1);
-    for (const std::uint32_t a : active) points_[fill_[slot(rows[a])]++] = a;
+    fill_.assign(offsets_.begin(), offsets_.begin() + parts_ + 1);
+    for (const std::uint32_t a : active) points_[fill_[slot(rows[a], parts_)]++] = a;
 
-    generators_.resize(parts_ + 1);
-    for (std::uint32_t k = 0; k <= parts_; ++k) generators_[k].reseed(derive_seed(seed_, k));
+    // The boundary cut again into P boundary parts and the remainder across that cut (slots P ..
+    // 2P, after the parts), in the same storage order.
+    const std::uint32_t begin = offsets_[parts_], end = offsets_[parts_ + 1];
+    boundary_.assign(points_.begin() + begin, points_.begin() + end);
+    cut(rows, boundary_, n, movable);
+    std::fill(offsets_.begin() + parts_ + 1, offsets_.end(), 0u);
+    for (const std::uint32_t a : boundary_) ++offsets_[parts_ + slot(rows[a], parts_) + 1];
+    for (std::uint32_t k = parts_; k < 2 * parts_ + 1; ++k) offsets_[k + 1] += offsets_[k];
+    fill_.assign(offsets_.begin() + parts_, offsets_.end() - 1);
+    for (const std::uint32_t a : boundary_) points_[fill_[slot(rows[a], parts_)]++] = a;
+
+    generators_.resize(2 * parts_ + 1);
+    for (std::uint32_t k = 0; k < 2 * parts_ + 1; ++k) generators_[k].reseed(derive_seed(seed_, k));
   }
 
   /// Requirement (6): the number of parts of the last partition.
@@ -156,8 +123,13 @@ class partitioned {
 
   /// Requirement (7): the points of part k in this sweep's order.
   std::span<const std::uint32_t> part(std::uint32_t k, int) { return arranged(k); }
-  /// Requirement (8): the points across the cuts, in this sweep's order.
-  std::span<const std::uint32_t> boundary(int) { return arranged(parts_); }
+  /// Requirement (8): the points across the cuts that no boundary part holds (the remainder), in
+  /// this sweep's order.
+  std::span<const std::uint32_t> boundary(int) { return arranged(2 * parts_); }
+  /// Optional requirement (12): the number of boundary parts, P.
+  std::uint32_t boundary_parts() const { return parts_; }
+  /// Optional requirement (12): the points of boundary part q in this sweep's order.
+  std::span<const std::uint32_t> boundary_part(std::uint32_t q, int) { return arranged(parts_ + q); }
   /// Optional requirement (11): the thread count of each segment of a solve.
   thread_tuner& thread_choice() { return threads_; }
   /// The same, to read its measurements.
@@ -187,6 +159,62 @@ class partitioned {
     return s;
   }
 
+  // Cuts the movable bodies that the points `points` join into parts_ parts, written to part_of_
+  // (no_part for the others): the contact graph of those points in compressed rows, a breadth-first
+  // order of each of its components from a peripheral body (the last one reached by a first search
+  // from its lowest index), so that consecutive runs of the order are compact, then consecutive
+  // runs of about equal weight. A body's weight is its share of the points in half points: a point
+  // between two movable bodies gives each one half, a point on one movable body (a wall, a
+  // kinematic body) gives it the whole point; so a part's weight is twice the points it sweeps.
+  template <class Movable>
+  void cut(std::span<const contact_row> rows, std::span<const std::uint32_t> points, std::uint32_t n,
+           const Movable& movable) {
+    head_.assign(n + 1, 0);
+    weight_.assign(n, 0);
+    for (const std::uint32_t a : points) {
+      const contact_row& c = rows[a];
+      const bool mi = movable(c.i), mj = movable(c.j);
+      if (mi) weight_[c.i] += mj ? 1 : 2;
+      if (mj) weight_[c.j] += mi ? 1 : 2;
+      if (mi && mj) {
+        ++head_[c.i + 1];
+        ++head_[c.j + 1];
+      }
+    }
+    for (std::uint32_t b = 0; b < n; ++b) head_[b + 1] += head_[b];
+    neighbours_.resize(head_[n]);
+    fill_.assign(head_.begin(), head_.end() - 1);
+    for (const std::uint32_t a : points) {
+      const contact_row& c = rows[a];
+      if (!movable(c.i) || !movable(c.j)) continue;
+      neighbours_[fill_[c.i]++] = c.j;
+      neighbours_[fill_[c.j]++] = c.i;
+    }
+
+    mark_.assign(n, unvisited);
+    order_.resize(n);
+    std::uint32_t ordered = 0;
+    std::uint64_t total_weight = 0;
+    for (body::body_index s = 0; s < n; ++s) {
+      if (mark_[s] != unvisited || !movable(s) || weight_[s] == 0) continue;
+      const std::uint32_t end = search(s, unvisited, probed, ordered);
+      const body::body_index peripheral = order_[end - 1];
+      search(peripheral, probed, placed, ordered);
+      for (std::uint32_t k = ordered; k < end; ++k) total_weight += weight_[order_[k]];
+      ordered = end;
+    }
+
+    part_of_.assign(n, no_part);
+    std::uint64_t running = 0;
+    std::uint32_t current = 0;
+    for (std::uint32_t k = 0; k < ordered; ++k) {
+      const body::body_index b = order_[k];
+      while (current + 1 < parts_ && running * parts_ >= (current + 1) * total_weight) ++current;
+      part_of_[b] = current;
+      running += weight_[b];
+    }
+  }
+
   // Breadth-first search from s over bodies marked `from`, marking them `to` and writing them to
   // order_ from `begin`; returns the end of what it wrote.
   std::uint32_t search(body::body_index s, std::uint8_t from, std::uint8_t to, std::uint32_t begin) {
@@ -211,7 +239,8 @@ class partitioned {
   std::uint32_t parts_ = 1;
   std::uint64_t seed_ = 0;
   rng whole_{0};
-  std::vector<std::uint32_t> head_, neighbours_, fill_, weight_, order_, part_of_, offsets_, points_;
+  std::vector<std::uint32_t> head_, neighbours_, fill_, weight_, order_, part_of_, offsets_, points_,
+      boundary_;
   std::vector<std::uint8_t> mark_;
   std::vector<rng> generators_;
 };

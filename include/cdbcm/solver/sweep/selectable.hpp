@@ -97,6 +97,12 @@ class selectable {
   std::span<const std::uint32_t> part(std::uint32_t k, int sweep) { return parts_.part(k, sweep); }
   /// Requirement (8).
   std::span<const std::uint32_t> boundary(int sweep) { return parts_.boundary(sweep); }
+  /// Optional requirement (12): the partitioned order's boundary parts.
+  [[nodiscard]] std::uint32_t boundary_parts() const { return parts_.boundary_parts(); }
+  /// Optional requirement (12).
+  std::span<const std::uint32_t> boundary_part(std::uint32_t q, int sweep) {
+    return parts_.boundary_part(q, sweep);
+  }
   /// Optional requirement (11): the partitioned order's thread count per segment.
   thread_tuner& thread_choice() { return parts_.thread_choice(); }
   /// The same, to read its measurements.
