@@ -41,6 +41,17 @@ namespace cdbcm::solver {
 
 namespace detail {
 
+/// The sweep loop's attributes: one out-of-line body per law and velocity record (noinline), into
+/// which every call of a visit is inlined (flatten), in particular the law's local solve. Left to
+/// the inliner, the choice depended on how many places call the loop: a third call site (the
+/// boundary parts of the partitioned order) made GCC call bonded_cell::solve_local out of line,
+/// and every visit cost 28 % more (35.2 against 27.4 ns on the mill's reduced solve).
+#if defined(__GNUC__) || defined(__clang__)
+#define CDBCM_SWEEP_LOOP [[gnu::flatten, gnu::noinline]]
+#else
+#define CDBCM_SWEEP_LOOP
+#endif
+
 /// Convergence sums of one sweep, or of one part of it.
 struct sweep_sums {
   double change = 0, impulse = 0, max_change = 0;
@@ -86,7 +97,7 @@ struct nlgs_pass {
   bool by_velocity;
 
   template <bool SkipImmovable>
-  sweep_sums run(std::span<const std::uint32_t> sequence, bool measure, bool record) const {
+  CDBCM_SWEEP_LOOP sweep_sums run(std::span<const std::uint32_t> sequence, bool measure, bool record) const {
     double sum_change = 0, sum_impulse = 0, max_change = 0;
     for (const std::uint32_t a : sequence) {
       contact_row& c = rows[a];

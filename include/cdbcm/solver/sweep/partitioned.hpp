@@ -95,8 +95,9 @@ class partitioned {
     };
 
     // Points by part (counting sort, storage order kept inside a part); the boundary last.
-    cut(rows, active, n, movable);
-    offsets_.assign(2 * parts_ + 2, 0);
+    cut(rows, active, n, movable, parts_);
+    const std::uint32_t q_count = boundary_count();
+    offsets_.assign(parts_ + q_count + 2, 0);
     for (const std::uint32_t a : active) ++offsets_[slot(rows[a], parts_) + 1];
     for (std::uint32_t k = 0; k <= parts_; ++k) offsets_[k + 1] += offsets_[k];
     points_.resize(active.size());
@@ -107,15 +108,15 @@ class partitioned {
     // 2P, after the parts), in the same storage order.
     const std::uint32_t begin = offsets_[parts_], end = offsets_[parts_ + 1];
     boundary_.assign(points_.begin() + begin, points_.begin() + end);
-    cut(rows, boundary_, n, movable);
+    cut(rows, boundary_, n, movable, boundary_count());
     std::fill(offsets_.begin() + parts_ + 1, offsets_.end(), 0u);
-    for (const std::uint32_t a : boundary_) ++offsets_[parts_ + slot(rows[a], parts_) + 1];
-    for (std::uint32_t k = parts_; k < 2 * parts_ + 1; ++k) offsets_[k + 1] += offsets_[k];
+    for (const std::uint32_t a : boundary_) ++offsets_[parts_ + slot(rows[a], q_count) + 1];
+    for (std::uint32_t k = parts_; k < parts_ + q_count + 1; ++k) offsets_[k + 1] += offsets_[k];
     fill_.assign(offsets_.begin() + parts_, offsets_.end() - 1);
-    for (const std::uint32_t a : boundary_) points_[fill_[slot(rows[a], parts_)]++] = a;
+    for (const std::uint32_t a : boundary_) points_[fill_[slot(rows[a], q_count)]++] = a;
 
-    generators_.resize(2 * parts_ + 1);
-    for (std::uint32_t k = 0; k < 2 * parts_ + 1; ++k) generators_[k].reseed(derive_seed(seed_, k));
+    generators_.resize(parts_ + q_count + 1);
+    for (std::uint32_t k = 0; k < parts_ + q_count + 1; ++k) generators_[k].reseed(derive_seed(seed_, k));
   }
 
   /// Requirement (6): the number of parts of the last partition.
@@ -125,9 +126,9 @@ class partitioned {
   std::span<const std::uint32_t> part(std::uint32_t k, int) { return arranged(k); }
   /// Requirement (8): the points across the cuts that no boundary part holds (the remainder), in
   /// this sweep's order.
-  std::span<const std::uint32_t> boundary(int) { return arranged(2 * parts_); }
+  std::span<const std::uint32_t> boundary(int) { return arranged(parts_ + boundary_count()); }
   /// Optional requirement (12): the number of boundary parts, P.
-  std::uint32_t boundary_parts() const { return parts_; }
+  std::uint32_t boundary_parts() const { return boundary_count(); }
   /// Optional requirement (12): the points of boundary part q in this sweep's order.
   std::span<const std::uint32_t> boundary_part(std::uint32_t q, int) { return arranged(parts_ + q); }
   /// Optional requirement (11): the thread count of each segment of a solve.
@@ -138,6 +139,9 @@ class partitioned {
  private:
   static constexpr std::uint8_t unvisited = 0, probed = 1, placed = 2;
   static constexpr std::uint32_t no_part = 0xFFFFFFFFu;
+
+  // The number of boundary parts: as many as parts, one per thread that swept a part.
+  std::uint32_t boundary_count() const { return parts_; }
 
   static void shuffle(std::span<std::uint32_t> indices, rng& g) {
     // Fisher-Yates with our own bounded generator, as sweep::shuffled.
@@ -159,7 +163,7 @@ class partitioned {
     return s;
   }
 
-  // Cuts the movable bodies that the points `points` join into parts_ parts, written to part_of_
+  // Cuts the movable bodies that the points `points` join into `count` parts, written to part_of_
   // (no_part for the others): the contact graph of those points in compressed rows, a breadth-first
   // order of each of its components from a peripheral body (the last one reached by a first search
   // from its lowest index), so that consecutive runs of the order are compact, then consecutive
@@ -168,7 +172,7 @@ class partitioned {
   // kinematic body) gives it the whole point; so a part's weight is twice the points it sweeps.
   template <class Movable>
   void cut(std::span<const contact_row> rows, std::span<const std::uint32_t> points, std::uint32_t n,
-           const Movable& movable) {
+           const Movable& movable, std::uint32_t count) {
     head_.assign(n + 1, 0);
     weight_.assign(n, 0);
     for (const std::uint32_t a : points) {
@@ -209,7 +213,7 @@ class partitioned {
     std::uint32_t current = 0;
     for (std::uint32_t k = 0; k < ordered; ++k) {
       const body::body_index b = order_[k];
-      while (current + 1 < parts_ && running * parts_ >= (current + 1) * total_weight) ++current;
+      while (current + 1 < count && running * count >= (current + 1) * total_weight) ++current;
       part_of_[b] = current;
       running += weight_[b];
     }
