@@ -22,9 +22,8 @@
 //
 // Determinism: the parts, their orders and the way nlgs_solve combines the convergence sums
 // (part 0, 1, ..., P-1, boundary part 0, ..., P-1, then the remainder) depend only on P and the
-// seed: a run is bitwise
-// identical for a given P whatever the number of threads (OMP_NUM_THREADS), with or without
-// OpenMP. Different P give different (equally valid) Gauss-Seidel orders.
+// seed: a run is bitwise identical for a given P whatever the number of threads (OMP_NUM_THREADS), with or
+// without OpenMP. Different P give different (equally valid) Gauss-Seidel orders.
 //
 // A solver that knows only SweepOrder (solver/delassus_nlgs.hpp) calls arrange(), which is a
 // seeded shuffle of all the points (forward order with shuffle = false): the serial fallback.
@@ -104,11 +103,11 @@ class partitioned {
     fill_.assign(offsets_.begin(), offsets_.begin() + parts_ + 1);
     for (const std::uint32_t a : active) points_[fill_[slot(rows[a], parts_)]++] = a;
 
-    // The boundary cut again into P boundary parts and the remainder across that cut (slots P ..
-    // 2P, after the parts), in the same storage order.
+    // The boundary cut again into Q boundary parts and the remainder across that cut (slots P ..
+    // P + Q, after the parts), in the same storage order.
     const std::uint32_t begin = offsets_[parts_], end = offsets_[parts_ + 1];
     boundary_.assign(points_.begin() + begin, points_.begin() + end);
-    cut(rows, boundary_, n, movable, boundary_count());
+    cut(rows, boundary_, n, movable, q_count);
     std::fill(offsets_.begin() + parts_ + 1, offsets_.end(), 0u);
     for (const std::uint32_t a : boundary_) ++offsets_[parts_ + slot(rows[a], q_count) + 1];
     for (std::uint32_t k = parts_; k < parts_ + q_count + 1; ++k) offsets_[k + 1] += offsets_[k];
