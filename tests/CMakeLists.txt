@@ -375,6 +375,12 @@ if(CDBCM_BUILD_APPS AND CDBCM_PYTHON3)
   set_tests_properties(mill_sweep/skip_completed PROPERTIES LABELS mill FIXTURES_REQUIRED mill_sweep_seeds
                        PASS_REGULAR_EXPRESSION "skipped +demo_ball_number_1_seed3.*skipped +demo_ball_number_1_seed4.*plot_run_groups: wrote"
                        FAIL_REGULAR_EXPRESSION "started")
+  # tools/compare_runs.py on those two seeds: the events' rows (no breakage in 0.003 revolution).
+  add_test(NAME compare_runs/two_seeds
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/compare_runs.py"
+                   --group "a=${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_seeds/demo_ball_number_1_seed*")
+  set_tests_properties(compare_runs/two_seeds PROPERTIES LABELS mill FIXTURES_REQUIRED mill_sweep_seeds
+                       PASS_REGULAR_EXPRESSION "a \\(2 runs\\).*tension share +0 \\+- 0 .*particles with events +0 \\+- 0 ")
   add_test(NAME mill_sweep/seeds_slurm_script
            COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/mill_sweep.py" --program $<TARGET_FILE:cdbcm-mill>
                    --output-root "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_slurm_seeds" --seeds 1,3-4

@@ -5,8 +5,9 @@
 
 Reads summary.json and timeseries.csv of every run folder, and prints per group the mean and
 seed-to-seed standard deviation of the end-of-run breakage statistics (broken points, S/S0,
-<d>/<d0>, mean damage, fragments), the mean NLGS sweeps per step, the steps at the sweep cap and
-the wall time; then, for the first two groups, each statistic's difference in units of the
+<d>/<d0>, mean damage, fragments; from breakage_events.csv the share of the events that broke in
+tension and the number of particles with at least one event), the mean NLGS sweeps per step, the
+steps at the sweep cap and the wall time; then, for the first two groups, each statistic's difference in units of the
 seed-to-seed scatter (the standard error of the difference of the means). |difference| < 2 is
 "within seed-to-seed scatter". --json writes the same figures.
 """
@@ -25,6 +26,8 @@ STATISTICS = [
     ("mean_size_ratio", "<d>/<d0>"),
     ("mean_damage", "mean damage"),
     ("fragments", "fragments"),
+    ("tension_share", "tension share"),
+    ("broken_particles", "particles with events"),
 ]
 COSTS = [("iterations_mean", "sweeps per step"), ("unconverged_steps", "steps at the cap"),
          ("wall_seconds", "wall time (s)")]
@@ -46,6 +49,18 @@ def read_run(folder):
             if float(row["time"]) > 0:
                 means.append(float(row["iterations_mean"]))
     summary["iterations_mean"] = sum(means) / len(means) if means else 0.0
+    # Breakage events: the mode of each broken point (tension or shear) and its parent particle.
+    events_path = os.path.join(folder, "breakage_events.csv")
+    try:
+        with open(events_path) as f:
+            events = list(csv.DictReader(f))
+    except OSError as e:
+        sys.exit(f"compare_runs: {events_path}: {e}")
+    if events and not {"mode", "parent"} <= set(events[0]):
+        sys.exit(f"compare_runs: {events_path}: expected the columns mode and parent")
+    tension = sum(1 for e in events if e["mode"] == "tension")
+    summary["tension_share"] = tension / len(events) if events else 0.0
+    summary["broken_particles"] = len({e["parent"] for e in events})
     return summary
 
 

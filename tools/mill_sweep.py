@@ -204,7 +204,7 @@ def main():
         if len(done) > 1:
             subprocess.run([sys.executable, os.path.join(HERE, "compare_runs.py")] + groups, check=False)
     if failed:
-        sys.exit(f"mill_sweep: {len(failed)} case(s) failed: {', '.join(failed)}")
+        sys.exit(f"mill_sweep: {len(failed)} case(s) failed: {', '.join(case_name(f) for f in failed)}")
 
 
 if __name__ == "__main__":

@@ -129,6 +129,7 @@ cdbcm::simulation_parameters bcm_parameters() {
   p.verlet_skin = 1.25e-4;
   p.solver.tolerance = 1e-4;
   p.solver.max_iterations = 1000;
+  p.fragments.mode = cdbcm::solver::fragment_mode::cells;  // this file measures the cell-level solve
   return p;
 }
 

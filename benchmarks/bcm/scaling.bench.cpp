@@ -127,10 +127,12 @@ rigid_bed settle(int n) {
   return bed;
 }
 
-// The parameters of a scene: rigid_config's with rigid fragments.
+// The parameters of a scene: rigid_config's with rigid fragments, every other config's with the
+// cell-level solve these orders are measured on.
 template <class Config>
 cdbcm::simulation_parameters with_fragments(cdbcm::simulation_parameters p) {
-  if constexpr (std::is_same_v<Config, rigid_config>) p.fragments.mode = cdbcm::solver::fragment_mode::rigid;
+  p.fragments.mode = std::is_same_v<Config, rigid_config> ? cdbcm::solver::fragment_mode::rigid
+                                                          : cdbcm::solver::fragment_mode::cells;
   return p;
 }
 

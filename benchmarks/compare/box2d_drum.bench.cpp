@@ -15,9 +15,11 @@
 // same with forward sweeps, and with at most 8 sweeps; Box2D at 1 unit = 1 mm with 8 velocity /
 // 3 position iterations (its testbed's defaults) and 100 / 10, and at 1 unit = 1 cm with 8 / 3.
 // BM_compare_drum_at_rest: the settled bed, drum at rest, cdbcm default and Box2D 8 / 3.
-// BM_compare_cells_at_rest: the cells scene below, 3 warm-up + 40 measured steps, cdbcm (at most
-// 200 sweeps, the mill demo preset's cap) and Box2D 8 / 3; BM_compare_cells_at_rest_long: Box2D
-// for 1000 steps (0.05 s; cdbcm would need hours for as many).
+// BM_compare_cells_at_rest: the cells scene below, 3 warm-up + 40 measured steps, cdbcm's
+// cell-level solve (at most 200 sweeps, the cap it was first measured with), cdbcm with rigid
+// fragments (every intact pentagon one rigid body, its bonds checked exactly; tolerance 1e-4, at
+// most 1000 sweeps) and Box2D 8 / 3; BM_compare_cells_at_rest_long: rigid fragments and Box2D for
+// 1000 steps (0.05 s; the cell-level solve would need hours for as many).
 //
 // Box2D scene. Units: 1 Box2D length unit = 1 mm (units_per_metre = 1000; a case at 1 unit =
 // 1 cm is run too): Box2D's tolerances are absolute lengths tuned for MKS bodies of 0.1-10 units
@@ -183,13 +185,19 @@ cdbcm::simulation_parameters rigid_parameters() {  // drum.bench.cpp's numerics
   return p;
 }
 
-cdbcm::simulation_parameters cells_parameters() {
+// The cells scene's numerics: `cells` sweeps every cell and bonded point (at most 200 sweeps, the
+// cap the cell-level case was first measured with); `rigid` solves every intact pentagon as one
+// rigid body with its bonds checked exactly (solver/rigid_fragments.hpp), at the mill's converged
+// defaults (tolerance 1e-4, at most 1000 sweeps).
+cdbcm::simulation_parameters cells_parameters(
+    cdbcm::solver::fragment_mode mode = cdbcm::solver::fragment_mode::cells) {
   cdbcm::simulation_parameters p;
   p.time_step = cells_h;
   p.alert_distance = 5e-5;
   p.verlet_skin = 1.25e-4;
   p.solver.tolerance = 1e-4;
-  p.solver.max_iterations = 200;
+  p.solver.max_iterations = mode == cdbcm::solver::fragment_mode::rigid ? 1000 : 200;
+  p.fragments.mode = mode;
   return p;
 }
 
@@ -219,8 +227,8 @@ struct cell_packing {
   std::vector<glued_vertex> glued;
   std::vector<std::pair<cdbcm::body::body_index, cdbcm::body::body_index>> bonds;
   std::vector<vec2> bond_anchor;  // middle of each bond's shared side (m)
-  cell_packing()
-      : sim(cells_parameters(),
+  explicit cell_packing(cdbcm::solver::fragment_mode mode)
+      : sim(cells_parameters(mode),
             cdbcm::laws::bonded_cell<>{.c_n = 1e6,
                                        .beta = 1.0,
                                        .epsilon = 1e-6,
@@ -233,9 +241,10 @@ vec2 to_world(const vec2& position, double angle, const vec2& local) {
 }
 
 // The settled bed with every pentagon cut into bonded cells (drum at rest), before any step.
-std::unique_ptr<cell_packing> make_cell_packing() {
+std::unique_ptr<cell_packing> make_cell_packing(
+    cdbcm::solver::fragment_mode mode = cdbcm::solver::fragment_mode::cells) {
   const rigid_simulation& rigid = settled_bed();
-  auto pk = std::make_unique<cell_packing>();
+  auto pk = std::make_unique<cell_packing>(mode);
   pk->sim.add_drum(cdbcm::body::drum_wall{{0, 0}, drum_spec().drum_radius, 0, 0});
   const auto& b = rigid.bodies();
   for (cdbcm::body::body_index k = 0; k < b.size(); ++k) {
@@ -479,7 +488,7 @@ std::string box2d_label(const box2d_scene& s, int velocity_iterations, int posit
 struct tallies {
   double wall = 0, cpu = 0, solve = 0, detect = 0, steps = 0, contacts = 0, manifolds = 0, active = 0,
          iterations = 0, visits = 0, position_ms = 0, skin = 0, max_iterations = 0, converged = 0,
-         contact_work = 0, wall_work = 0, broken = 0;
+         contact_work = 0, wall_work = 0, broken = 0, locked = 0, unlocks = 0;
   double max_ball = 0, max_other = 0, first_max = -1, last_max = 0, last_deep = 0, sum_overlap = 0,
          points_for_mean = 0;
   void record(const step_overlaps& o) {
@@ -542,6 +551,8 @@ void cdbcm_step(benchmark::State& state, Sim& sim, tallies& t, double& kinetic_s
   t.contact_work += r.contact_work;
   t.wall_work += r.wall_work;
   t.broken += r.broken_points;
+  t.locked += r.fragments.locked;
+  t.unlocks += r.fragments.unlocks;
   const auto rows = sim.contacts();
   const auto infos = sim.contact_infos();
   step_overlaps o;
@@ -647,14 +658,14 @@ void set_cell_counters(benchmark::State& state, const cell_packing& pk, double m
   state.counters["open_pairs_1um"] = last.second;
 }
 
-void run_cdbcm_cells(benchmark::State& state) {
-  auto pk = make_cell_packing();
+void run_cdbcm_cells(benchmark::State& state, cdbcm::solver::fragment_mode mode) {
+  auto pk = make_cell_packing(mode);
   auto& sim = pk->sim;
   auto warm = sim.parameters().solver;
   warm.max_iterations = 100;
   sim.set_solver_parameters(warm);
   for (int k = 0; k < cells_warm_up; ++k) sim.step();
-  sim.set_solver_parameters(cells_parameters().solver);
+  sim.set_solver_parameters(cells_parameters(mode).solver);
   const auto pose = [&](cdbcm::body::body_index b) {
     return std::pair{sim.bodies().position(b), sim.bodies().angle(b)};
   };
@@ -670,7 +681,11 @@ void run_cdbcm_cells(benchmark::State& state) {
   set_cdbcm_counters(state, t);
   set_cell_counters(state, *pk, max_gap, glue_gap(pk->glued, pose, 1e-6));
   state.counters["broken_points"] = t.broken;
-  state.SetLabel("cdbcm bonded cells, h = 5e-5 s, tol 1e-4, cap 200");
+  state.counters["locked_fragments"] = t.locked / t.steps;
+  state.counters["unlocks"] = t.unlocks;
+  state.SetLabel(mode == cdbcm::solver::fragment_mode::rigid
+                     ? "cdbcm rigid fragments, h = 5e-5 s, tol 1e-4, cap 1000"
+                     : "cdbcm bonded cells, h = 5e-5 s, tol 1e-4, cap 200");
 }
 
 void run_box2d_cells(benchmark::State& state, double units, int vi, int pi) {
@@ -738,8 +753,19 @@ const bool registered = [] {
       ->Iterations(rigid_steps)
       ->UseManualTime()
       ->Unit(ms);
-  RegisterBenchmark("BM_compare_cells_at_rest/cdbcm_bonded", run_cdbcm_cells)
+  RegisterBenchmark("BM_compare_cells_at_rest/cdbcm_bonded",
+                    [](benchmark::State& s) { run_cdbcm_cells(s, cdbcm::solver::fragment_mode::cells); })
       ->Iterations(cells_steps)
+      ->UseManualTime()
+      ->Unit(ms);
+  RegisterBenchmark("BM_compare_cells_at_rest/cdbcm_rigid_fragments",
+                    [](benchmark::State& s) { run_cdbcm_cells(s, cdbcm::solver::fragment_mode::rigid); })
+      ->Iterations(cells_steps)
+      ->UseManualTime()
+      ->Unit(ms);
+  RegisterBenchmark("BM_compare_cells_at_rest_long/cdbcm_rigid_fragments",
+                    [](benchmark::State& s) { run_cdbcm_cells(s, cdbcm::solver::fragment_mode::rigid); })
+      ->Iterations(cells_long_steps)
       ->UseManualTime()
       ->Unit(ms);
   RegisterBenchmark("BM_compare_cells_at_rest/box2d_welded_mm_8_3",

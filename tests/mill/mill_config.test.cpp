@@ -265,9 +265,10 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 37);
-  CHECK(keys.size() == 37);
+  CHECK(count == 38);
+  CHECK(keys.size() == 38);
   CHECK(keys.count("numerics.sweep") == 1);
+  CHECK(keys.count("material.drift_correction") == 1);
   CHECK(keys.count(".seed") == 1);
 }
 
@@ -279,7 +280,7 @@ TEST_CASE("every invalid field throws with its dotted key") {
     using T = std::remove_cvref_t<decltype(member)>;
     if constexpr (std::is_same_v<T, double>) keys.push_back(std::string(group) + "." + std::string(key));
   });
-  CHECK(keys.size() == 26);
+  CHECK(keys.size() == 27);
   for (const double bad :
        {std::numeric_limits<double>::quiet_NaN(), -1.0, std::numeric_limits<double>::infinity()}) {
     for (const auto& dotted : keys) {
@@ -309,6 +310,9 @@ TEST_CASE("range errors give the accepted range and the value") {
   c = {};
   c.material.e_t = 2;
   CHECK(field_of_error(c) == "material.e_t");
+  c = {};
+  c.material.drift_correction = -0.1;
+  CHECK(field_of_error(c) == "material.drift_correction");
   c = {};
   c.powder.d_min = -0.002;
   CHECK(contains(validation_error(c), "powder.d_min: must be > 0 m, got -0.002"));

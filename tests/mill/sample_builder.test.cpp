@@ -186,3 +186,15 @@ TEST_CASE("build_sample_with runs the mill with a law and restitution rule of th
   CHECK_THROWS_WITH_AS(mill::build_sample_with<alternating_mill>(c, law, rule),
                        doctest::Contains("contact_law.c_n"), input_error);
 }
+
+TEST_CASE("the run's law takes the material keys, the drift correction among them") {
+  mill::mill_config c = small_mill();
+  c.material.c_n = 2e6;
+  c.material.epsilon = 3e-6;
+  c.material.drift_correction = 0;
+  const laws::bonded_cell<> law = mill::run_law(c);
+  CHECK(law.c_n == 2e6);
+  CHECK(law.epsilon == 3e-6);
+  CHECK(law.drift_correction == 0);
+  CHECK(mill::run_law(small_mill()).drift_correction == laws::bonded_cell<>{}.drift_correction);
+}

@@ -90,6 +90,10 @@ struct material_config {
   double alpha = 0.5;     ///< cell-shape regularity, 0 (disordered) to 1 (hexagons)
   double e_n = 0;         ///< normal restitution of the weighted-mean rule
   double e_t = 0;         ///< tangential restitution
+  /// Fraction in [0, 1] of an intact point's positional drift beyond its dead band pulled back in
+  /// each step (laws::bonded_cell::drift_correction; not in the paper). It makes intact points of
+  /// the cell-level solve yield and break: docs/validation.md, "The drift correction breaks bonds".
+  double drift_correction = 0.2;
   /// Memberwise comparison.
   bool operator==(const material_config&) const = default;
 };
@@ -195,6 +199,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("material", "alpha", c.material.alpha);
   visit("material", "e_n", c.material.e_n);
   visit("material", "e_t", c.material.e_t);
+  visit("material", "drift_correction", c.material.drift_correction);
   visit("balls", "diameter", c.balls.diameter);
   visit("balls", "count", c.balls.count);
   visit("balls", "ball_to_powder_ratio", c.balls.ball_to_powder_ratio);
@@ -392,6 +397,7 @@ inline void mill_config::validate() const {
   check_unit_interval("material.alpha", material.alpha);
   check_unit_interval("material.e_n", material.e_n);
   check_unit_interval("material.e_t", material.e_t);
+  check_unit_interval("material.drift_correction", material.drift_correction);
 
   check_positive("balls.diameter", balls.diameter, "m");
   // -1 is the documented "from the ratio"; other negatives are more likely typos.

@@ -137,6 +137,7 @@ inline laws::bonded_cell<> run_law(const mill_config& c) {
   law.mu = c.material.mu;
   law.friction.mu = c.material.mu;
   law.friction.wall_mu = c.drum.wall_mu;
+  law.drift_correction = c.material.drift_correction;
   return law;
 }
 
