@@ -381,6 +381,13 @@ if(CDBCM_BUILD_APPS AND CDBCM_PYTHON3)
                    --group "a=${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_seeds/demo_ball_number_1_seed*")
   set_tests_properties(compare_runs/two_seeds PROPERTIES LABELS mill FIXTURES_REQUIRED mill_sweep_seeds
                        PASS_REGULAR_EXPRESSION "a \\(2 runs\\).*tension share +0 \\+- 0 .*particles with events +0 \\+- 0 ")
+  # The events' statistics on two hand-made runs: tension shares 2/3 and 1/3 (mean 0.5, standard
+  # deviation 0.2357), 2 and 3 particles with events (2.5 +- 0.707).
+  add_test(NAME compare_runs/event_statistics
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/compare_runs.py"
+                   --group "x=${PROJECT_SOURCE_DIR}/tests/data/compare_runs/run_*")
+  set_tests_properties(compare_runs/event_statistics PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "tension share +0\\.5 \\+- 0\\.236 .*particles with events +2\\.5 \\+- 0\\.707 ")
   add_test(NAME mill_sweep/seeds_slurm_script
            COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/mill_sweep.py" --program $<TARGET_FILE:cdbcm-mill>
                    --output-root "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_slurm_seeds" --seeds 1,3-4

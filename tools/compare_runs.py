@@ -7,8 +7,8 @@ Reads summary.json and timeseries.csv of every run folder, and prints per group 
 seed-to-seed standard deviation of the end-of-run breakage statistics (broken points, S/S0,
 <d>/<d0>, mean damage, fragments; from breakage_events.csv the share of the events that broke in
 tension and the number of particles with at least one event), the mean NLGS sweeps per step, the
-steps at the sweep cap and the wall time; then, for the first two groups, each statistic's difference in units of the
-seed-to-seed scatter (the standard error of the difference of the means). |difference| < 2 is
+steps at the sweep cap and the wall time; then, for the first two groups, each statistic's
+difference in units of the seed-to-seed scatter (the standard error of the difference of the means). |difference| < 2 is
 "within seed-to-seed scatter". --json writes the same figures.
 """
 import csv

@@ -189,8 +189,7 @@ cdbcm::simulation_parameters rigid_parameters() {  // drum.bench.cpp's numerics
 // cap the cell-level case was first measured with); `rigid` solves every intact pentagon as one
 // rigid body with its bonds checked exactly (solver/rigid_fragments.hpp), at the mill's converged
 // defaults (tolerance 1e-4, at most 1000 sweeps).
-cdbcm::simulation_parameters cells_parameters(
-    cdbcm::solver::fragment_mode mode = cdbcm::solver::fragment_mode::cells) {
+cdbcm::simulation_parameters cells_parameters(cdbcm::solver::fragment_mode mode) {
   cdbcm::simulation_parameters p;
   p.time_step = cells_h;
   p.alert_distance = 5e-5;

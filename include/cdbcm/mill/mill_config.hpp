@@ -92,7 +92,8 @@ struct material_config {
   double e_t = 0;         ///< tangential restitution
   /// Fraction in [0, 1] of an intact point's positional drift beyond its dead band pulled back in
   /// each step (laws::bonded_cell::drift_correction; not in the paper). It makes intact points of
-  /// the cell-level solve yield and break: docs/validation.md, "The drift correction breaks bonds".
+  /// the cell-level solve yield and break: docs/validation.md, "The whole demo", and
+  /// docs/decisions.md, "Drift correction of intact bonds".
   double drift_correction = 0.2;
   /// Memberwise comparison.
   bool operator==(const material_config&) const = default;
