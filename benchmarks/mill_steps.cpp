@@ -17,7 +17,8 @@
 // numerics.sweep's order. The orders' trajectories would diverge within a few hundred steps (a
 // granular flow is chaotic), which makes whole runs in different orders compare different states.
 // The last lines then give, per order, the mean and 99th percentile of the sweeps, the steps at the
-// cap and the solve time per step.
+// cap and the solve time per step. compare.merge_sides=0|1 adds such a copy solved in the run's
+// order with side merging of the rigid-fragment solve off or on (solver/side_merge.hpp).
 //
 // Saved states, so that solvers are compared from the same flowing bed: state.save=FILE writes the
 // state after the STEPS steps; state.load=FILE starts from it instead of settling (same PRESET and
@@ -73,7 +74,7 @@ int main(int argc, char** argv) {
     if (steps <= 0) throw input_error("STEPS", std::string("must be a positive integer, got ") + argv[3]);
     int subspace_interval = 0, anderson_depth = 0;
     std::string save_path, load_path;
-    std::vector<std::string> compared;  // compare.sweeps
+    std::vector<std::string> compared;  // compare.sweeps, then "merge_sides=N" for compare.merge_sides
     for (int k = 4; k < argc; ++k) {
       const std::string arg = argv[k];
       const std::size_t eq = arg.find('=');
@@ -87,6 +88,8 @@ int main(int argc, char** argv) {
         subspace_interval = std::stoi(arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "solver.anderson_depth") {
         anderson_depth = std::stoi(arg.substr(eq + 1));
+      } else if (arg.substr(0, eq) == "compare.merge_sides") {
+        compared.push_back("merge_sides=" + arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "compare.sweeps") {
         std::string list = arg.substr(eq + 1);
         for (std::size_t from = 0; from <= list.size();) {
@@ -129,19 +132,26 @@ int main(int argc, char** argv) {
     // Per compared order: sweeps per step, steps at the cap, solve time.
     struct shadow_record {
       solver::sweep::selectable order;
+      int merge_sides = -1;  // 0 or 1 to solve the copy with side merging off or on; -1 as the run
       std::vector<int> sweeps;
       long capped = 0;
       double solve = 0;
     };
     std::vector<shadow_record> shadows;
-    for (const std::string& name : compared)
+    for (const std::string& name : compared) {
+      if (name.rfind("merge_sides=", 0) == 0) {
+        shadows.push_back({sim.sweep_order(), std::stoi(name.substr(12)), {}, 0, 0.0});
+        continue;
+      }
       shadows.push_back({solver::sweep::selectable(solver::sweep::parse_sweep_kind(name, "compare.sweeps"),
                                                    static_cast<std::uint32_t>(c.numerics.sweep_block),
                                                    static_cast<std::uint32_t>(c.numerics.sweep_parts),
                                                    c.numerics.sweep_threads),
+                         -1,
                          {},
                          0,
                          0.0});
+    }
     std::vector<int> per_step;
     // At the steps that reach the cap: which of the two bounds failed, and by how much.
     std::vector<double> capped_mean, capped_max;
@@ -149,13 +159,15 @@ int main(int argc, char** argv) {
                 sim.bodies().size(), sim.bond_count(),
                 std::chrono::duration<double>(clock::now() - t_build).count());
     std::fflush(stdout);
-    double solve = 0, detection = 0, prepare = 0, check = 0, reduce = 0, reduced_points = 0, points = 0;
+    double solve = 0, detection = 0, prepare = 0, check = 0, reduce = 0, reduced_points = 0, points = 0,
+           merged_sides = 0, merged_points = 0;
     long sweeps = 0, subspace = 0, unlocks = 0, resolves = 0, checks = 0, capped = 0;
     const auto t0 = clock::now();
     for (long s = 0; s < steps; ++s) {
       for (shadow_record& shadow : shadows) {
         auto copy = sim;
         copy.set_sweep_order(shadow.order);
+        if (shadow.merge_sides >= 0) copy.set_merge_sides(shadow.merge_sides != 0);
         const step_report q = copy.step();
         shadow.sweeps.push_back(q.solve.iterations);
         shadow.capped += !q.solve.converged;
@@ -182,6 +194,8 @@ int main(int argc, char** argv) {
       }
       unlocks += r.fragments.unlocks;
       reduced_points += r.fragments.reduced_points;
+      merged_sides += r.fragments.merged_sides;
+      merged_points += r.fragments.merged_points;
       points += r.solve.active_points;
       resolves += r.fragments.resolves;
       checks += r.fragments.checks;
@@ -206,8 +220,10 @@ int main(int argc, char** argv) {
       io::write_file_atomically(save_path, [&](std::ostream& os) { out.finish(os); });
       std::printf("state at t = %.4f s written to %s\n", sim.time(), save_path.c_str());
     }
-    std::printf("points per step: %.0f, of them in the reduced sweep (rigid fragments) %.0f\n", per(points),
-                per(reduced_points));
+    std::printf(
+        "points per step: %.0f, of them in the reduced sweep (rigid fragments) %.0f, after %.0f merged sides "
+        "took out %.0f\n",
+        per(points), per(reduced_points), per(merged_sides), per(merged_points));
     if (sim.sweep_order().parallel()) {
       const auto& tuner = sim.sweep_order().thread_choice();
       std::printf(

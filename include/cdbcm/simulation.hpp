@@ -34,6 +34,7 @@
 #include "cdbcm/random.hpp"
 #include "cdbcm/solver/contact_row.hpp"
 #include "cdbcm/solver/contact_solver.hpp"
+#include "cdbcm/solver/drift_projection.hpp"
 #include "cdbcm/solver/linear_solver.hpp"
 #include "cdbcm/solver/nlgs.hpp"
 #include "cdbcm/solver/parameters.hpp"
@@ -295,6 +296,12 @@ class simulation {
     solver::require_method_available<law_type, solver::linear_solver_of_t<Config>>(params_.solver, order);
     sweep_ = order;
   }
+  /// Turns side merging of the rigid-fragment solve on or off from the next step on (a study that
+  /// solves one state both ways; solver/side_merge.hpp).
+  void set_merge_sides(bool on) {
+    params_.fragments.merge_sides = on;
+    fragments_.set_parameters(params_.fragments);
+  }
   /// The fragments of glued cells and which are solved as rigid bodies (with fragments.mode = rigid).
   const solver::rigid_fragments<point_state>& fragments() const { return fragments_; }
 
@@ -360,7 +367,7 @@ class simulation {
                             static_cast<double>(sp.max_iterations),
                             static_cast<double>(sp.min_iterations) + 1e-3 * sp.check_every,
                             sp.relaxation,
-                            static_cast<double>(params_.fragments.mode),
+                            static_cast<double>(params_.fragments.mode) + 0.5 * params_.fragments.merge_sides,
                             params_.fragments.relock_steps + 1e-6 * params_.fragments.check_max_iterations,
                             method};
     if constexpr (Archive::loading)
@@ -468,6 +475,7 @@ class simulation {
       bodies_.set_position(b, x, phi_mid_[b] + theta * h * vel[b].omega);
     }
     fragments_.end_step(bodies_, theta * h);
+    if constexpr (laws::HasDriftProjection<law_type>) project_bond_drift();
     advance_planes(theta * h);
     for (auto& d : drums_) d.angle += d.omega * h;
 
@@ -594,6 +602,49 @@ class simulation {
       }
     }
   }
+
+  // The drift of the intact points that stuck, corrected on the cells' positions after the step
+  // (solver/drift_projection.hpp). The cells of locked fragments stay where their rigid motion put
+  // them.
+  void project_bond_drift() {
+    drift_targets_.clear();
+    const double h = params_.time_step, theta_h = params_.theta * h;
+    for (std::uint32_t a = 0; a < rows_.size(); ++a) {
+      if (infos_[a].source != contact_source::bond || status_[a] != laws::contact_status::stick) continue;
+      const point_state& state = bond_points_[infos_[a].source_index].state;
+      if (!law_type::is_bonded(state)) continue;
+      const solver::contact_row& c = rows_[a];
+      laws::local_problem p;
+      p.w_tt = c.w_tt;
+      p.w_tn = c.w_tn;
+      p.w_nn = c.w_nn;
+      p.gap = c.gap;
+      p.restitution_shift = c.shift;
+      p.theta_h = theta_h;
+      p.time_step = h;
+      const laws::velocity2 d = law_.drift_to_project(p, state);
+      if (d.t != 0 || d.n != 0) drift_targets_.push_back({a, d});
+    }
+    if (drift_targets_.empty()) return;
+    const auto vel = bodies_.velocities();
+    drift_mobility_.assign(vel.begin(), vel.end());
+    if (fragments_.enabled())
+      for (body::body_index b = 0; b < bodies_.size(); ++b) {
+        const std::int32_t g = fragments_.fragment_of(b);
+        if (g >= 0 && fragments_.locked(static_cast<std::size_t>(g)))
+          drift_mobility_[b].inv_mass = drift_mobility_[b].inv_inertia = 0;
+      }
+    solver::project_drift(rows_, drift_targets_, drift_mobility_, drift_projection_sweeps, drift_impulse_,
+                          drift_moves_);
+    for (body::body_index b = 0; b < bodies_.size(); ++b) {
+      const body::body_velocity& m = drift_moves_[b];
+      if (m.vx == 0 && m.vy == 0 && m.omega == 0) continue;
+      bodies_.set_position(b, bodies_.position(b) + geometry::vec2(m.vx, m.vy), bodies_.angle(b) + m.omega);
+    }
+  }
+  // Gauss-Seidel sweeps of the drift projection per step: the correction repeats every step, so a
+  // partial projection suffices (solver/drift_projection.hpp).
+  static constexpr int drift_projection_sweeps = 10;
 
   // End-of-step update of the bonded points; a bond whose two points broke is deleted and its
   // pair returns to the generic detection.
@@ -801,6 +852,10 @@ class simulation {
   std::vector<std::vector<body::body_index>> excluded_partners_;
   std::vector<breakage_event> events_;
   std::vector<std::uint8_t> just_broke_;
+  std::vector<solver::drift_target> drift_targets_;  // the drift projection's points, its
+  std::vector<body::body_velocity> drift_mobility_;  // bodies' mobilities,
+  std::vector<laws::impulse2> drift_impulse_;        // position impulses
+  std::vector<body::body_velocity> drift_moves_;     // and the bodies' displacements
   std::vector<double> point_work_;
   std::vector<double> bond_offset_t_;  // per bond point: tangential offset t.(x_i - x_j) (m)
   double impulse_floor_ = 0;

@@ -60,6 +60,107 @@ TEST_SUITE("laws/bonded_cell") {
       CHECK_FALSE(law.advance(s, {0, -1e-3}, {0, -1e-3}, contact_status::yielding, 1e-6, 0.5));
   }
 
+  // A cell of 5.075e-4 kg/m bonded to a fixed one, h = 1e-5 s, theta = 0.5, epsilon = 1 um: the
+  // tensile threshold is N_c = C_n l_a h = 2.5e-3 N s/m and the sticking impulse R = -m (b + c).
+  struct bonded_pair {
+    bonded_cell<> law;
+    bonded_cell<>::point_state s;
+    local_problem p;
+    double m = 5.075e-4;
+    double n_c = 1e6 * 2.5e-4 * 1e-5;
+    bonded_pair() {
+      law.drift_at = drift_stage::envelope;
+      s = law.make_bond_point(5e-4);
+      p.w_tt = p.w_nn = 1.0 / m;
+      p.time_step = 1e-5;
+      p.theta_h = 0.5e-5;
+    }
+    // An opening drift of k epsilon, passed as the simulator does: drift / (theta h) (m/s).
+    void drift_open(double k) { p.restitution_shift = {0, k * law.epsilon / p.theta_h}; }
+    // The correction's velocity: 0.2 of the drift beyond the 0.1 epsilon band, per theta h.
+    double excess(double k) const { return 0.2 * (k - 0.1) * law.epsilon / p.theta_h; }
+  };
+
+  TEST_CASE("within the envelope the drift correction applies in full, limited or not") {
+    bonded_pair t;
+    t.drift_open(5);
+    const local_solution limited = t.law.solve_local(t.p, t.s);
+    CHECK(limited.status == contact_status::stick);
+    CHECK(limited.r.n == doctest::Approx(-t.m * t.excess(5)));
+    CHECK(limited.r.t == doctest::Approx(0).scale(t.n_c));
+    t.law.drift_at = drift_stage::velocity;
+    const local_solution full = t.law.solve_local(t.p, t.s);
+    CHECK(full.status == contact_status::stick);
+    CHECK(full.r.n == doctest::Approx(limited.r.n));
+  }
+
+  TEST_CASE("by default the drift is corrected after the step: the velocity solve sees the load alone") {
+    bonded_pair t;
+    t.law.drift_at = drift_stage::position;
+    CHECK(bonded_cell<>{}.drift_at == drift_stage::position);
+    t.p.b_n = 0.9 * t.n_c / t.m;
+    t.drift_open(20);
+    const local_solution z = t.law.solve_local(t.p, t.s);
+    CHECK(z.status == contact_status::stick);
+    CHECK(z.r.n == doctest::Approx(-0.9 * t.n_c));  // the load's impulse, nothing added
+    CHECK(t.law.branch(t.p, t.s, z.status).offset.n == 0);
+    // The displacement handed to the position projection: 0.2 of the drift beyond 0.1 epsilon,
+    // closing the opening (negative).
+    const velocity2 d = t.law.drift_to_project(t.p, t.s);
+    CHECK(d.n == doctest::Approx(-0.2 * 19.9 * t.law.epsilon));
+    CHECK(d.t == 0);
+    // Nothing to project for a broken point, nor with the correction in the velocity solve.
+    auto broken = t.s;
+    broken.bonded = false;
+    CHECK(t.law.drift_to_project(t.p, broken).n == 0);
+    t.law.drift_at = drift_stage::velocity;
+    CHECK(t.law.drift_to_project(t.p, t.s).n == 0);
+  }
+
+  TEST_CASE("a limited drift correction cannot make a bond yield: the load alone decides") {
+    bonded_pair t;
+    // A load that asks for 0.9 N_c of tension, and an opening drift of 20 epsilon whose full
+    // correction asks for 0.16 N_c more.
+    t.p.b_n = 0.9 * t.n_c / t.m;
+    t.drift_open(20);
+    REQUIRE(t.m * t.excess(20) > 0.1 * t.n_c);
+    t.law.drift_at = drift_stage::velocity;
+    CHECK(t.law.solve_local(t.p, t.s).status == contact_status::yielding);  // the old behaviour
+    t.law.drift_at = drift_stage::envelope;
+    const local_solution z = t.law.solve_local(t.p, t.s);
+    CHECK(z.status == contact_status::stick);
+    // The largest admissible fraction: R_n lands on the tensile threshold.
+    CHECK(z.r.n == doctest::Approx(-t.n_c));
+    // The linear branch the subspace solve uses agrees with the local solve: w + c = 0 at R.
+    const local_branch br = t.law.branch(t.p, t.s, z.status);
+    CHECK(br.kind == branch_kind::stick);
+    const double lambda = (t.n_c - 0.9 * t.n_c) / (t.m * t.excess(20));
+    CHECK(br.offset.n == doctest::Approx(lambda * t.excess(20)));
+    CHECK(t.p.w_nn * z.r.n + t.p.b_n + br.offset.n == doctest::Approx(0).scale(t.excess(20)));
+    // Shear: a load at 0.95 of the cohesion T_c = beta N_c and a tangential drift of 20 epsilon.
+    bonded_pair u;
+    u.p.b_t = 0.95 * u.n_c / u.m;
+    u.p.restitution_shift = {20 * u.law.epsilon / u.p.theta_h, 0};
+    const local_solution zt = u.law.solve_local(u.p, u.s);
+    CHECK(zt.status == contact_status::stick);
+    CHECK(zt.r.t == doctest::Approx(-u.n_c));
+  }
+
+  TEST_CASE("a limited drift correction cannot hold a bond the load makes yield") {
+    bonded_pair t;
+    // A load beyond the threshold (1.1 N_c of tension) and a closing drift whose full correction
+    // would pull the impulse back inside the envelope and hold the point.
+    t.p.b_n = 1.1 * t.n_c / t.m;
+    t.drift_open(-20);
+    t.law.drift_at = drift_stage::velocity;
+    CHECK(t.law.solve_local(t.p, t.s).status == contact_status::stick);  // the old behaviour
+    t.law.drift_at = drift_stage::envelope;
+    const local_solution z = t.law.solve_local(t.p, t.s);
+    CHECK(z.status == contact_status::yielding);
+    CHECK(z.r.n == doctest::Approx(-t.n_c));
+    CHECK(t.law.branch(t.p, t.s, z.status).kind == branch_kind::hold);
+  }
+
   TEST_CASE("bad parameters name the field") {
     auto field = [](bonded_cell<> law) {
       try {

@@ -265,10 +265,11 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 38);
-  CHECK(keys.size() == 38);
+  CHECK(count == 40);
+  CHECK(keys.size() == 40);
   CHECK(keys.count("numerics.sweep") == 1);
   CHECK(keys.count("material.drift_correction") == 1);
+  CHECK(keys.count("material.drift_stage") == 1);
   CHECK(keys.count(".seed") == 1);
 }
 
@@ -313,6 +314,10 @@ TEST_CASE("range errors give the accepted range and the value") {
   c = {};
   c.material.drift_correction = -0.1;
   CHECK(field_of_error(c) == "material.drift_correction");
+  c = {};
+  c.material.drift_stage = "full";
+  CHECK(field_of_error(c) == "material.drift_stage");
+  CHECK(contains(validation_error(c), "\"envelope\" or \"velocity\", got \"full\""));
   c = {};
   c.powder.d_min = -0.002;
   CHECK(contains(validation_error(c), "powder.d_min: must be > 0 m, got -0.002"));

@@ -197,4 +197,9 @@ TEST_CASE("the run's law takes the material keys, the drift correction among the
   CHECK(law.epsilon == 3e-6);
   CHECK(law.drift_correction == 0);
   CHECK(mill::run_law(small_mill()).drift_correction == laws::bonded_cell<>{}.drift_correction);
+  CHECK(law.drift_at == laws::drift_stage::position);
+  c.material.drift_stage = "envelope";
+  CHECK(mill::run_law(c).drift_at == laws::drift_stage::envelope);
+  c.material.drift_stage = "velocity";
+  CHECK(mill::run_law(c).drift_at == laws::drift_stage::velocity);
 }

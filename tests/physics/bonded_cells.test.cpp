@@ -53,6 +53,44 @@ using testing::bond_normal_force;
 }  // namespace
 
 TEST_SUITE("physics/bonded_cells") {
+  TEST_CASE("a drift of intact cells is pulled back on positions: no velocity, no load, no yielding") {
+    // Cell A moved 5 epsilon off cell B with nothing pulling: both points see an opening drift.
+    // The correction (0.2 of the drift beyond 0.1 epsilon per step) moves A back after each step;
+    // A never moves in the velocity solve and the bond carries nothing.
+    const double h = 1e-5, y0 = side / 2;
+    auto s = make_pair({0, 0}, h);
+    s.sim.bodies().set_position(s.a, {0, y0 + 5 * epsilon}, 0);
+    double worst_speed = 0, worst_force = 0;
+    for (int k = 0; k < 60; ++k) {
+      const step_report r = s.sim.step();
+      CHECK(r.broken_points == 0);
+      worst_speed = std::max(worst_speed, s.sim.bodies().velocity(s.a).norm());
+      worst_force = std::max(
+          {worst_force, std::abs(bond_normal_force(s.sim, 0)), std::abs(bond_normal_force(s.sim, 1))});
+      if (k == 0)  // one step: 0.2 of the 4.9 epsilon beyond the band
+        CHECK(s.sim.bodies().position(s.a).y() - y0 ==
+              doctest::Approx((5 - 0.2 * 4.9) * epsilon).epsilon(1e-6));
+    }
+    CHECK(worst_speed < 1e-12);
+    CHECK(worst_force < 1e-9);
+    // The excess decays as 0.8^k: after 60 steps the drift sits at the dead band, 0.1 epsilon.
+    CHECK(s.sim.bodies().position(s.a).y() - y0 == doctest::Approx(0.1 * epsilon).epsilon(1e-3));
+
+    // The same drift corrected in the velocity solve (the stage before 2026-12) moves A and loads
+    // the bond: the correction's target velocity is a load.
+    simulation_parameters p = s.sim.parameters();
+    laws::bonded_cell<> law = s.sim.law();
+    law.drift_at = laws::drift_stage::velocity;
+    simulation<bcm_config> v(p, law);
+    const body::body_index b = v.add_kinematic_body(testing::rectangle(side, side, {0, -side / 2}), {0, 0});
+    const body::body_index a = v.add_body(testing::rectangle(side, side, {0, side / 2}), rho);
+    v.add_bond(a, b, {-side / 2, 0}, {side / 2, 0});
+    v.bodies().set_position(a, {0, y0 + 5 * epsilon}, 0);
+    v.step();
+    CHECK(v.bodies().velocity(a).norm() > 1e-3);
+    CHECK(std::abs(bond_normal_force(v, 0)) > 1);
+  }
+
   TEST_CASE("a pull below C_n l is carried rigidly, each point taking half of it") {
     auto s = make_pair({0, 400.0}, 1e-7);  // 400 N/m < C_n l = 500 N/m
     for (int k = 0; k < 200; ++k) s.sim.step();

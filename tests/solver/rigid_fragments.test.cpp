@@ -239,12 +239,13 @@ TEST_SUITE("solver/rigid_fragments") {
     REQUIRE(rigid.cells >= 10);
     const double phi0 = rigid.sim.bodies().angle(0);
     double worst_x = 0, worst_phi = 0, worst_cells = 0;
-    std::uint32_t unlocks = 0, contacts = 0;
+    std::uint32_t unlocks = 0, contacts = 0, merged = 0;
     for (int k = 0; k < 10000; ++k) {
       polygon.sim.step();
       const step_report r = rigid.sim.step();
       if (k < 300) cells.sim.step();
       unlocks += r.fragments.unlocks;
+      merged = std::max(merged, r.fragments.merged_points);
       contacts = std::max(contacts, r.contacts);
       REQUIRE(r.fragments.locked == 1);
       const vec2 xr = centroid_of(rigid.sim.bodies(), 0, rigid.cells);
@@ -263,6 +264,9 @@ TEST_SUITE("solver/rigid_fragments") {
     CHECK((polygon.sim.bodies().position(0) - vec2(0, 2.5e-3)).norm() > 2e-3);
     CHECK(contacts > 0);
     CHECK(unlocks == 0);
+    // The side on the plane was solved as its two ends (solver/side_merge.hpp), exactly.
+    MESSAGE("interior points of merged sides: at most " << merged);
+    CHECK(merged > 0);
     CHECK(worst_x < 1e-12);
     CHECK(worst_phi < 1e-9);
   }

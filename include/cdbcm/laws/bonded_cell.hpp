@@ -13,12 +13,14 @@
 // finite Gauss-Seidel solve would otherwise accumulate at sticking bonds.
 
 #include <cmath>
+#include <cstdint>
 #include <string_view>
 
 #include "cdbcm/error.hpp"
 #include "cdbcm/laws/cohesive_local_solver.hpp"
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/laws/local_branch.hpp"
+#include "cdbcm/laws/mergeable_points.hpp"
 #include "cdbcm/laws/signorini_coulomb.hpp"
 
 namespace cdbcm::laws {
@@ -31,6 +33,20 @@ namespace cdbcm::laws {
 /// displacement \f$\Delta\f$ accumulates, and breaks for good once
 /// \f$ \sqrt{\max(\Delta_n, 0)^2 + \Delta_t^2} \ge \epsilon \f$. Broken and never-bonded points follow
 /// the Friction law (Signorini-Coulomb with mu by default).
+/// Where an intact point's drift correction acts.
+enum class drift_stage : std::uint8_t {
+  /// After the step, by moving the cells' positions (BondingLaw (B5), solver/drift_projection.hpp):
+  /// velocities, yielding and breakage see only the loads. The default.
+  position,
+  /// In the velocity solve, limited to the largest fraction that keeps a sticking point inside
+  /// its envelope; the load alone decides whether the point itself yields, but a neighbour's
+  /// correction still loads it.
+  envelope,
+  /// In the velocity solve in full (the behaviour before 2026-12): the correction's target velocity
+  /// acts as a load, and bonds yield and break with nothing outside asking for it.
+  velocity,
+};
+
 template <ContactLaw Friction = signorini_coulomb>
 struct bonded_cell {
   /// Requirement (2) of ContactLaw.
@@ -57,6 +73,8 @@ struct bonded_cell {
   double drift_correction = 0.2;
   /// Drift (in units of epsilon) left alone: only the part beyond it is corrected. >= 0.
   double drift_band = 0.1;
+  /// Where the correction acts (drift_stage; docs/decisions.md, "Drift correction of intact bonds").
+  drift_stage drift_at = drift_stage::position;
   Friction friction{};  ///< law of broken and never-bonded points
 
   /// State of a point detected by the narrow phase: never bonded.
@@ -85,22 +103,47 @@ struct bonded_cell {
   }
 
   /// The exact local solution: the cohesive rigid-plastic solve for an intact point (with the
-  /// drift correction beyond the dead band), the friction law's otherwise.
+  /// drift correction beyond the dead band, limited to the envelope by default), the friction
+  /// law's otherwise.
   local_solution solve_local(const local_problem& p, const point_state& s) const {
     if (!s.bonded) return friction.solve_local(p, s.friction);
     const double n_c = c_n * s.length * p.time_step;
     const shear_envelope shear = make_shear_envelope(envelope, n_c, beta * n_c, mu);
+    if (drift_at == drift_stage::velocity) {
+      const velocity2 c = drift_offset(p);
+      return solve_cohesive_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + c.t, p.b_n + c.n, n_c, shear);
+    }
+    // The load alone decides: a point that yields without the correction yields with none of it.
+    const local_solution plain = solve_cohesive_local(p.w_tt, p.w_tn, p.w_nn, p.b_t, p.b_n, n_c, shear);
+    if (plain.status != contact_status::stick || drift_at == drift_stage::position) return plain;
     const velocity2 c = drift_offset(p);
-    return solve_cohesive_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + c.t, p.b_n + c.n, n_c, shear);
+    const impulse2 d = correction_impulse(p, c);
+    const double lambda = admissible_fraction(plain.r, d, n_c, shear);
+    return {{plain.r.t + lambda * d.t, plain.r.n + lambda * d.n}, contact_status::stick};
   }
 
-  /// Requirement (8) of ContactLaw: an intact point that sticks is rigid (w + c = 0, c its drift
-  /// offset); one at a threshold is held; the others are the friction law's.
+  /// Requirement (8) of ContactLaw: an intact point that sticks is rigid (w + c = 0, c the part of
+  /// its drift offset that solve_local applies); one at a threshold is held; the others are the
+  /// friction law's.
   local_branch branch(const local_problem& p, const point_state& s,
                       contact_status status) const requires HasLinearBranch<Friction> {
     if (!s.bonded) return friction.branch(p, s.friction, status);
-    if (status == contact_status::stick) return {branch_kind::stick, drift_offset(p), {}};
-    return {branch_kind::hold, drift_offset(p), {}};
+    if (status != contact_status::stick) return {branch_kind::hold, {}, {}};
+    if (drift_at == drift_stage::position) return {branch_kind::stick, {}, {}};
+    const velocity2 c = drift_offset(p);
+    if (drift_at == drift_stage::velocity) return {branch_kind::stick, c, {}};
+    const double n_c = c_n * s.length * p.time_step;
+    const shear_envelope shear = make_shear_envelope(envelope, n_c, beta * n_c, mu);
+    const impulse2 plain = stick_impulse(p, {0, 0});
+    const double lambda = admissible_fraction(plain, correction_impulse(p, c), n_c, shear);
+    return {branch_kind::stick, {lambda * c.t, lambda * c.n}, {}};
+  }
+
+  /// Requirement (9) (laws/mergeable_points.hpp): two points that are not intact and whose
+  /// friction-law states agree; an intact point's thresholds are its own.
+  bool same_local_law(const point_state& a,
+                      const point_state& b) const requires HasMergeablePoints<Friction> {
+    return !a.bonded && !b.bonded && friction.same_local_law(a.friction, b.friction);
   }
 
   /// End-of-step update of an intact point from its relative velocities at the start and the end
@@ -118,6 +161,15 @@ struct bonded_cell {
     return false;
   }
 
+  /// BondingLaw (B5): the relative displacement (t, n) (m) the simulator gives an intact sticking
+  /// point after the step by moving the cells (drift_stage::position): the correction's share of
+  /// the excess drift, -drift_offset theta h. Zero with the other stages and for other points.
+  velocity2 drift_to_project(const local_problem& p, const point_state& s) const {
+    if (!s.bonded || drift_at != drift_stage::position) return {0, 0};
+    const velocity2 c = drift_offset(p);
+    return {-c.t * p.theta_h, -c.n * p.theta_h};
+  }
+
   /// The velocity an intact point adds to W R + b (m/s). While sticking the target is
   /// w = u+ + k (excess drift) / (theta h) = 0, the excess being the part of the drift beyond the
   /// dead band: small drifts, which the finite solve leaves anyway, are not chased, and the drift
@@ -130,6 +182,36 @@ struct bonded_cell {
       return drift_correction * std::copysign(beyond, d) / p.theta_h;
     };
     return {excess(p.restitution_shift.t), excess(p.restitution_shift.n)};
+  }
+
+  /// The sticking impulse R = -W^-1 (b + c) of the local problem p with offset c (N s).
+  static impulse2 stick_impulse(const local_problem& p, const velocity2& c) {
+    const double det = p.w_tt * p.w_nn - p.w_tn * p.w_tn;
+    const double bt = p.b_t + c.t, bn = p.b_n + c.n;
+    return {-(p.w_nn * bt - p.w_tn * bn) / det, -(p.w_tt * bn - p.w_tn * bt) / det};
+  }
+
+  /// The change -W^-1 c of the sticking impulse that the full drift offset c asks for (N s).
+  static impulse2 correction_impulse(const local_problem& p, const velocity2& c) {
+    const double det = p.w_tt * p.w_nn - p.w_tn * p.w_tn;
+    return {-(p.w_nn * c.t - p.w_tn * c.n) / det, -(p.w_tt * c.n - p.w_tn * c.t) / det};
+  }
+
+  /// The largest lambda in [0, 1] for which r + lambda d stays in the envelope R_n >= -N_c,
+  /// |R_t| <= c + s R_n, given r inside it. Each condition is affine in lambda, g(0) + lambda g',
+  /// and limits lambda to g(0) / (-g') where g' < 0; the result is continuous in r and d, so no
+  /// decision hangs on the sign of a cancelling expression. A point whose r lies on the envelope's
+  /// tensile tail (zero shear capacity, R_t = 0) gets no correction.
+  static double admissible_fraction(const impulse2& r, const impulse2& d, double n_c,
+                                    const shear_envelope& shear) {
+    double lambda = 1.0;
+    const auto limit = [&](double g0, double g1) {
+      if (g1 < 0) lambda = std::min(lambda, std::max(g0, 0.0) / -g1);
+    };
+    limit(r.n + n_c, d.n);
+    limit(shear.cohesion + shear.slope * r.n - r.t, shear.slope * d.n - d.t);
+    limit(shear.cohesion + shear.slope * r.n + r.t, shear.slope * d.n + d.t);
+    return std::max(lambda, 0.0);
   }
 
   /// Throws input_error naming the field (contact_law.c_n, ...) for a parameter out of range.
@@ -148,5 +230,6 @@ static_assert(ContactLaw<bonded_cell<>>);
 static_assert(HasPointStateFactory<bonded_cell<>>);
 static_assert(BondingLaw<bonded_cell<>>);
 static_assert(HasLinearBranch<bonded_cell<>>);
+static_assert(HasMergeablePoints<bonded_cell<>>);
 
 }  // namespace cdbcm::laws

@@ -32,6 +32,9 @@ namespace cdbcm::laws {
 ///  (8) law.branch(problem, state, status) -> local_branch: the linear conditions of the branch
 ///      solve_local's result lies on (laws/local_branch.hpp, HasLinearBranch). Without it the
 ///      subspace solver method is not available for the law.
+///  (9) law.same_local_law(state_a, state_b) -> bool: whether two points obey the same local law, so
+///      that the points of one straight side between two rigid bodies can be solved as its two
+///      extreme points (laws/mergeable_points.hpp, HasMergeablePoints). Without it no side is merged.
 template <class L>
 concept ContactLaw = std::copyable<L> && std::default_initializable<L> && requires {
   { L::name } -> std::convertible_to<std::string_view>;
@@ -55,6 +58,11 @@ concept ContactLaw = std::copyable<L> && std::default_initializable<L> && requir
 ///       local_problem::restitution_shift the drift velocity (geometric - plastic displacement) / (theta h),
 ///       the positional error that a finite Gauss-Seidel solve leaves, and the law decides how much
 ///       of it to correct in the step.
+///  Optional:
+///  (B5) law.drift_to_project(problem, state) -> velocity2: the relative displacement (t, n) (m) the
+///       simulator gives an intact point that sticks at the end of the step by moving its cells'
+///       positions, not their velocities (solver/drift_projection.hpp; HasDriftProjection). A law
+///       that corrects its drift in the velocity solve returns zero or leaves (B5) out.
 template <class L>
 concept BondingLaw = ContactLaw<L> &&
     requires(const L& law, typename L::point_state& s, const velocity2& u, contact_status status, double x) {
@@ -62,6 +70,13 @@ concept BondingLaw = ContactLaw<L> &&
   { L::is_bonded(s) } -> std::same_as<bool>;
   { law.advance(s, u, u, status, x, x) } -> std::same_as<bool>;
   { L::plastic_displacement(s) } -> std::same_as<velocity2>;
+};
+
+/// Whether a BondingLaw provides the optional requirement (B5).
+template <class L>
+concept HasDriftProjection = BondingLaw<L> &&
+    requires(const L& law, const local_problem& p, const typename L::point_state& s) {
+  { law.drift_to_project(p, s) } -> std::same_as<velocity2>;
 };
 
 /// Whether L provides the optional requirement (7) of ContactLaw.

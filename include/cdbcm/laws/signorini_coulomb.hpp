@@ -26,6 +26,7 @@
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/laws/coulomb_local_solver.hpp"
 #include "cdbcm/laws/local_branch.hpp"
+#include "cdbcm/laws/mergeable_points.hpp"
 
 namespace cdbcm::laws {
 
@@ -85,6 +86,9 @@ struct signorini_coulomb {
     return coulomb_branch(status, {p.restitution_shift.t, detail::unilateral_normal_shift(p)}, s.mu);
   }
 
+  /// Requirement (9) (laws/mergeable_points.hpp): two points with the same mu.
+  bool same_local_law(const point_state& a, const point_state& b) const { return a.mu == b.mu; }
+
   /// Requirement (6): mu >= 0, wall_mu finite.
   void validate() const {
     require_non_negative("contact_law.mu", mu);
@@ -118,6 +122,9 @@ struct frictionless {
     return coulomb_branch(status, {p.restitution_shift.t, detail::unilateral_normal_shift(p)}, 0.0);
   }
 
+  /// Requirement (9): every frictionless point obeys the same law.
+  bool same_local_law(const point_state&, const point_state&) const { return true; }
+
   /// Nothing to check.
   void validate() const {}
 };
@@ -127,5 +134,7 @@ static_assert(HasPointStateFactory<signorini_coulomb>);
 static_assert(ContactLaw<frictionless>);
 static_assert(HasLinearBranch<signorini_coulomb>);
 static_assert(HasLinearBranch<frictionless>);
+static_assert(HasMergeablePoints<signorini_coulomb>);
+static_assert(HasMergeablePoints<frictionless>);
 
 }  // namespace cdbcm::laws

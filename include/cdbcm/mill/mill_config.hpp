@@ -95,6 +95,11 @@ struct material_config {
   /// the cell-level solve yield and break: docs/validation.md, "The whole demo", and
   /// docs/decisions.md, "Drift correction of intact bonds".
   double drift_correction = 0.2;
+  /// Where the correction acts (laws::drift_stage): "position" (the default: after the step, by
+  /// moving the cells, so that velocities and yielding see only the loads), "envelope" (in the
+  /// velocity solve, limited to what keeps each sticking point inside its envelope) or "velocity"
+  /// (in the velocity solve in full, as before 2026-12; it makes bonds yield).
+  std::string drift_stage = "position";
   /// Memberwise comparison.
   bool operator==(const material_config&) const = default;
 };
@@ -124,6 +129,9 @@ struct numerics_config {
   /// swept) or "rigid" (an intact fragment is one rigid body, its bonds checked exactly after the
   /// solve; solver/rigid_fragments.hpp). Breakage is decided at the cell level either way.
   std::string fragments = "cells";
+  /// With rigid fragments: 1 solves the points of one straight side between a locked fragment and
+  /// another rigid body as the side's two extreme points (solver/side_merge.hpp), 0 sweeps them all.
+  int merge_sides = 1;
   /// How each step's contact problem is solved: "nlgs" (nonlinear Gauss-Seidel alone, the
   /// reference) or "subspace" (Gauss-Seidel sweeps alternated with a sparse linear solve on the
   /// branches they found; solver/subspace_solve.hpp) or "anderson" (Gauss-Seidel sweeps mixed by
@@ -201,6 +209,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("material", "e_n", c.material.e_n);
   visit("material", "e_t", c.material.e_t);
   visit("material", "drift_correction", c.material.drift_correction);
+  visit("material", "drift_stage", c.material.drift_stage);
   visit("balls", "diameter", c.balls.diameter);
   visit("balls", "count", c.balls.count);
   visit("balls", "ball_to_powder_ratio", c.balls.ball_to_powder_ratio);
@@ -212,6 +221,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "alert_distance", c.numerics.alert_distance);
   visit("numerics", "verlet_skin", c.numerics.verlet_skin);
   visit("numerics", "fragments", c.numerics.fragments);
+  visit("numerics", "merge_sides", c.numerics.merge_sides);
   visit("numerics", "solver", c.numerics.solver);
   visit("numerics", "sweep", c.numerics.sweep);
   visit("numerics", "sweep_block", c.numerics.sweep_block);
@@ -399,6 +409,10 @@ inline void mill_config::validate() const {
   check_unit_interval("material.e_n", material.e_n);
   check_unit_interval("material.e_t", material.e_t);
   check_unit_interval("material.drift_correction", material.drift_correction);
+  if (material.drift_stage != "position" && material.drift_stage != "envelope" &&
+      material.drift_stage != "velocity")
+    throw input_error("material.drift_stage", "must be \"position\", \"envelope\" or \"velocity\", got \"" +
+                                                  material.drift_stage + "\"");
 
   check_positive("balls.diameter", balls.diameter, "m");
   // -1 is the documented "from the ratio"; other negatives are more likely typos.
@@ -421,6 +435,7 @@ inline void mill_config::validate() const {
   const auto sweep_kind = solver::sweep::parse_sweep_kind(numerics.sweep, "numerics.sweep");
   detail::check_int("numerics.sweep_block", numerics.sweep_block, 1, 1000000000);
   detail::check_int("numerics.sweep_parts", numerics.sweep_parts, 1, 4096);
+  detail::check_int("numerics.merge_sides", numerics.merge_sides, 0, 1);
   detail::check_int("numerics.sweep_threads", numerics.sweep_threads, 0, 4096);
   if (sweep_kind == solver::sweep::sweep_kind::partitioned && numerics.solver == "anderson")
     throw input_error("numerics.solver",

@@ -104,6 +104,7 @@ inline simulation_parameters run_parameters(const mill_config& c) {
   p.solver.max_iterations = c.numerics.max_iterations;
   p.fragments.mode =
       c.numerics.fragments == "rigid" ? solver::fragment_mode::rigid : solver::fragment_mode::cells;
+  p.fragments.merge_sides = c.numerics.merge_sides != 0;
   p.solver.method = c.numerics.solver == "subspace"   ? solver::solver_method::subspace
                     : c.numerics.solver == "anderson" ? solver::solver_method::anderson
                                                       : solver::solver_method::nlgs;
@@ -138,6 +139,9 @@ inline laws::bonded_cell<> run_law(const mill_config& c) {
   law.friction.mu = c.material.mu;
   law.friction.wall_mu = c.drum.wall_mu;
   law.drift_correction = c.material.drift_correction;
+  law.drift_at = c.material.drift_stage == "velocity"   ? laws::drift_stage::velocity
+                 : c.material.drift_stage == "envelope" ? laws::drift_stage::envelope
+                                                        : laws::drift_stage::position;
   return law;
 }
 

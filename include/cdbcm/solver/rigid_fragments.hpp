@@ -46,6 +46,7 @@
 #include "cdbcm/solver/fragment_balance.hpp"
 #include "cdbcm/solver/nlgs.hpp"
 #include "cdbcm/solver/parameters.hpp"
+#include "cdbcm/solver/side_merge.hpp"
 #include "cdbcm/solver/sweep/concepts.hpp"
 #include "cdbcm/solver/sweep/forward.hpp"
 #include "cdbcm/solver/sweep/parallel_concepts.hpp"
@@ -68,6 +69,9 @@ struct fragment_parameters {
   double check_tolerance = 1e-8;
   /// Sweep cap of that solve; a fragment it cannot settle with every point sticking is unlocked.
   int check_max_iterations = 2000;
+  /// Whether the points of one straight side between a locked fragment and another rigid body are
+  /// solved as the side's two extreme points (solver/side_merge.hpp; exact up to the gap's lever arm).
+  bool merge_sides = true;
 
   /// Throws input_error naming the field of a value out of range.
   void validate() const {
@@ -88,6 +92,8 @@ struct fragment_report {
   std::uint32_t relocks = 0;         ///< fragments locked at the start of this step
   std::uint32_t resolves = 0;        ///< global solves after the first (because of unlocks)
   std::uint32_t reduced_points = 0;  ///< points in the last reduced sweep (0 when nothing was locked)
+  std::uint32_t merged_sides = 0;    ///< straight sides solved as their two ends in the last reduced sweep
+  std::uint32_t merged_points = 0;   ///< interior points those sides took out of it
   double reduce_seconds = 0;         ///< building the reduced problems and writing back (s)
   double check_seconds = 0;          ///< the internal checks (s)
 };
@@ -253,6 +259,7 @@ class rigid_fragments {
         total.max_change = r.max_change;
         break;
       }
+      merge_sides(s, law, time_step, velocity_floor, report);
       report.reduced_points = static_cast<std::uint32_t>(reduced_active_.size());
       const solve_report r = solver.template solve<Law, Sweep>(
           reduced_rows_, reduced_states_, reduced_status_, reduced_active_, reduced_velocities_, law, order,
@@ -651,8 +658,29 @@ class rigid_fragments {
     return true;
   }
 
-  // The reduced solution back to the cells: external impulses to their rows, free bodies'
-  // velocities as solved, the locked cells' velocities from their fragment's rigid motion.
+  // The straight sides of the reduced problem solved as their two ends (solver/side_merge.hpp),
+  // when the law says which points obey one law and the parameters ask for it. An offset may lie
+  // 1e-3 of the velocity floor from the ends' interpolation (gaps affine to about 1e-12 m).
+  template <laws::ContactLaw Law>
+  void merge_sides(const fragment_step<typename Law::point_state>& s, const Law& law, double time_step,
+                   double velocity_floor, fragment_report& report) {
+    report.merged_sides = report.merged_points = 0;
+    if constexpr (laws::HasMergeablePoints<Law>) {
+      if (!params_.merge_sides) return;
+      side_merge_.merge(
+          reduced_rows_, reduced_states_, reduced_status_, reduced_index_, s.positions,
+          std::span<body::body_velocity>(reduced_velocities_), law,
+          [&](std::uint32_t k) { return s.row_glue[reduced_index_[k]] == no_glue; }, 1e-3 * velocity_floor,
+          time_step);
+      report.merged_sides = side_merge_.sides();
+      report.merged_points = side_merge_.removed_points();
+      reduced_active_.resize(reduced_rows_.size());
+    }
+  }
+
+  // The reduced solution back to the cells: external impulses to their rows (a merged side's
+  // spread over its points), free bodies' velocities as solved, the locked cells' velocities from
+  // their fragment's rigid motion.
   template <class State>
   void write_back(const fragment_step<State>& s, const body::body_store& bodies) {
     for (std::size_t k = 0; k < reduced_index_.size(); ++k) {
@@ -661,6 +689,7 @@ class rigid_fragments {
       s.rows[a].r_n = reduced_rows_[k].r_n;
       s.status[a] = reduced_status_[k];
     }
+    if (params_.merge_sides) side_merge_.spread(reduced_rows_, reduced_status_, s.rows, s.status);
     const std::size_t slots = s.velocities.size();
     for (std::size_t b = 0; b < slots; ++b) {
       const std::int32_t g = b < bodies.size() ? fragment_of(static_cast<body::body_index>(b)) : -1;
@@ -923,6 +952,7 @@ class rigid_fragments {
   std::vector<laws::contact_status> reduced_status_;
   std::vector<std::uint32_t> reduced_index_;  // packed row -> row
   std::vector<std::uint32_t> reduced_active_;
+  side_merge side_merge_;  // straight sides of the reduced problem solved as their two ends
   std::vector<body::body_velocity> reduced_velocities_;
   std::vector<double> external_;
   std::vector<body::body_velocity> local_velocities_;
