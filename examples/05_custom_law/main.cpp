@@ -104,15 +104,23 @@ struct softening_bond {
     if (!s.bonded) return friction.solve_local(p, s.friction);
     const double n_c = remaining(s) * c_n * s.length * p.time_step;
     const cdbcm::laws::shear_envelope shear = cdbcm::laws::make_shear_envelope(envelope, n_c, beta * n_c, mu);
-    // For an intact point restitution_shift is the drift velocity of (B4): correct the part
-    // beyond the dead band, a fraction drift_correction of it per step, as bonded_cell does.
-    const auto excess = [&](double drift_velocity) {
+    // The drift of (B4) is corrected on positions after the step (B5, drift_to_project), as
+    // bonded_cell does by default: a correction inside this solve would act as a load and make
+    // the bond yield with nothing pulling on it.
+    return cdbcm::laws::solve_cohesive_local(p.w_tt, p.w_tn, p.w_nn, p.b_t, p.b_n, n_c, shear);
+  }
+
+  /// (B5) The relative displacement (m) the simulator gives an intact sticking point after the step:
+  /// for restitution_shift, the drift velocity of (B4), a fraction drift_correction of the drift
+  /// beyond the dead band, closing it.
+  cdbcm::laws::velocity2 drift_to_project(const cdbcm::laws::local_problem& p, const point_state& s) const {
+    if (!s.bonded) return {0, 0};
+    const auto correction = [&](double drift_velocity) {
       const double d = drift_velocity * p.theta_h;
       const double beyond = std::max(std::abs(d) - drift_band, 0.0);
-      return drift_correction * std::copysign(beyond, d) / p.theta_h;
+      return -drift_correction * std::copysign(beyond, d);
     };
-    return cdbcm::laws::solve_cohesive_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + excess(p.restitution_shift.t),
-                                             p.b_n + excess(p.restitution_shift.n), n_c, shear);
+    return {correction(p.restitution_shift.t), correction(p.restitution_shift.n)};
   }
   // tutorial: solve-end
 
@@ -149,6 +157,7 @@ struct softening_bond {
 static_assert(cdbcm::laws::ContactLaw<softening_bond>);
 static_assert(cdbcm::laws::HasPointStateFactory<softening_bond>);
 static_assert(cdbcm::laws::BondingLaw<softening_bond>);
+static_assert(cdbcm::laws::HasDriftProjection<softening_bond>);
 // tutorial: check-end
 
 // tutorial: config-begin

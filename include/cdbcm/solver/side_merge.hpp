@@ -8,20 +8,21 @@
 // where the same rigid pentagon has two. The reduced sweep of the full-scale mill had 3.8 times
 // the points of the one-cell sample (docs/performance.md) though both describe rigid polygons.
 //
-// Exactness. Two rigid bodies i, j and points p_k = p_A + s_k t + delta_k n on a line with one
-// normal n (t = (-n_y, n_x)); s_A = 0 < s_k < s_B. The relative velocity at p_k is
-//   u_n(s) = n.(v_i - v_j) + (w_i - w_j) ((p_k - x) x n)   affine in s (delta n x n = 0),
-//   u_t(s) = t.(v_i - v_j) + ...                           constant along the line up to delta,
-// so with offsets c affine in s (gaps of two straight sides, restitution, wall velocity) every
-// interior point's conditions are implied by the extremes': w_n + c_n >= 0 at both ends gives it
-// everywhere between, and a tangential velocity that vanishes at one end vanishes at all. With one
-// Coulomb cone for all (laws/mergeable_points.hpp) a sum of admissible impulses is admissible, and
-// any nonnegative normal impulses on the line have a resultant that two end impulses of the same
-// force and moment reproduce (the lever rule: a point at fraction phi gives 1 - phi to A, phi to
-// B). The merged problem is the rigid one of the one-cell polygon. The only approximation is the
-// tangential lever arm, off by delta_k (the points lie on either body's side, within the gap):
-// sides are merged only while |delta_k| <= 1e-4 of their extent.
-//
+// Exactness. Two rigid bodies i, j and points p_k = p_A + s_k t + delta(s_k) n on one straight
+// line, with one normal n (t = (-n_y, n_x)), 0 = s_A <= s_k <= s_B, delta affine in s (the line may
+// be tilted against the normal's reference edge). With r = p - x, r x n = (p_A - x) x n + s (t x n)
+// and r x t = (p_A - x) x t + delta(s), so both relative velocities
+//   u_n(s) = n.(v_i - v_j) + w_i (r_i x n) - w_j (r_j x n),   u_t(s) likewise with t,
+// are affine in s. With offsets c affine in s too (gaps of two straight sides, restitution, wall
+// velocity) every interior condition follows from the ends': w_n + c_n >= 0 at both ends gives it
+// between them, and a tangential velocity that vanishes (or keeps its sign) at both ends does so
+// between. With one Coulomb cone for all (laws/mergeable_points.hpp), any solution of the two-end
+// problem is a solution of the whole side's with the interior impulses zero, and any nonnegative
+// impulses on the line have a resultant that two end impulses of the same force and moment
+// reproduce (the lever rule: a point at fraction phi gives 1 - phi of its impulse to A, phi to B).
+// The merged problem is that of the one-cell polygon, exactly (to the 1e-9 tolerances of the
+// tests on normals and collinearity, and the offsets' affinity to 1e-3 of the velocity floor).
+
 // The spread back. The end impulses fix the side's force and moment, not how they distribute over
 // its points (Contact Dynamics' indeterminacy of hyperstatic contacts). The points get the linear
 // profile r_n(s) = alpha + beta s of that force and moment, and tangential impulses proportional
@@ -50,9 +51,9 @@ namespace cdbcm::solver {
 class side_merge {
  public:
   /// Relative tolerance of the merge's geometric tests: normals parallel to 1e-9, points within
-  /// 1e-4 of the side's extent of its line.
+  /// 1e-9 of the side's extent of one straight line.
   static constexpr double normal_tolerance = 1e-9;
-  static constexpr double line_tolerance = 1e-4;
+  static constexpr double line_tolerance = 1e-9;
 
   /// Sides merged by the last merge() and the points they removed from the sweep.
   std::uint32_t sides() const { return static_cast<std::uint32_t>(side_start_.size() - 1); }
@@ -239,11 +240,16 @@ class side_merge {
       return std::array<double, 5>{c.gap / time_step, c.shift.t, c.shift.n, c.wall_t, c.wall_n};
     };
     const auto oa = off(ca), ob = off(cb);
+    // The points' offsets from the seed's tangent line: on one straight line they are affine in s
+    // (a side tilted against the normal's reference edge gives a slope).
+    const double delta_a = (positions[origin_of(ga.k)] - p0).dot(n0);
+    const double delta_b = (positions[origin_of(gb.k)] - p0).dot(n0);
     for (const line_point& g : group_) {
       const contact_row& c = rows[g.k];
       if ((c.gap > 0) != open) return;
-      if (std::abs((positions[origin_of(g.k)] - p0).dot(n0)) > line_tolerance * extent) return;
       const double phi = (g.s - ga.s) / extent;
+      const double delta = (positions[origin_of(g.k)] - p0).dot(n0);
+      if (std::abs(delta - ((1 - phi) * delta_a + phi * delta_b)) > line_tolerance * extent) return;
       const auto o = off(c);
       for (int x = 0; x < 5; ++x)
         if (std::abs(o[x] - ((1 - phi) * oa[x] + phi * ob[x])) > velocity_tolerance) return;
