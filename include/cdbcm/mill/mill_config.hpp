@@ -519,15 +519,19 @@ inline mill_config ball_number_case(int count) {
   return c;
 }
 
-/// A small case that shows breakage within minutes on two cores. The drum is a third of the
+/// A small case that shows grinding within minutes on two cores. The drum is a third of the
 /// paper's; the rpm is scaled by sqrt(R_paper / R) to keep the paper's Froude number, so the
 /// charge moves in the same regime. About 50 pentagons of the paper's sizes and six 10 mm balls
-/// of the paper's density (D_b / \<d0\> = 4, like ball_size_10mm). The time step is five times the
-/// paper-run default (h v stays below 0.03 d_cell) and chosen for speed. The tolerance and the cap
-/// are the paper-run defaults (1e-4, 1000 sweeps): a looser solve breaks several times fewer
-/// interfaces (docs/validation.md). Intact fragments are solved as rigid bodies with their bonds
-/// checked exactly (numerics.fragments = "rigid"), which makes the converged solve affordable: 2
-/// revolutions take about a minute and a half on one core, and particles split.
+/// of the paper's density (D_b / \<d0\> = 4, like ball_size_10mm). At the same Froude number the
+/// impact speeds scale as sqrt(g R), so the kinetic energy an impact brings to a particle of a
+/// given size scales as R: C_n is scaled with the drum (a third of the paper's 1 MPa), which keeps
+/// the ratio of impact energy to fracture energy C_n l epsilon the paper's. With the paper's C_n
+/// the demo's 2 revolutions split no particle (docs/validation.md, "The whole demo"). The time step
+/// is five times the paper-run default (h v stays below 0.03 d_cell) and chosen for speed. The
+/// tolerance and the cap are the paper-run defaults (1e-4, 1000 sweeps): a looser solve breaks
+/// several times fewer interfaces (docs/validation.md). Intact fragments are solved as rigid
+/// bodies with their bonds checked exactly (numerics.fragments = "rigid"), which makes the
+/// converged solve affordable: 2 revolutions take about two minutes on one core.
 inline mill_config demo_case() {
   mill_config c;
   const mill_config paper;
@@ -540,6 +544,7 @@ inline mill_config demo_case() {
   c.balls.diameter = 0.010;
   c.balls.count = 6;
   c.material.d_cell = 5e-4;
+  c.material.c_n = paper.material.c_n * c.drum.diameter / paper.drum.diameter;
   c.numerics.time_step = 5e-5;
   c.numerics.tolerance = 1e-4;
   c.numerics.max_iterations = 1000;
