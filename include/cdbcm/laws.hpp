@@ -8,4 +8,5 @@
 #include "cdbcm/laws/coulomb_local_solver.hpp"
 #include "cdbcm/laws/local_branch.hpp"
 #include "cdbcm/laws/local_problem.hpp"
+#include "cdbcm/laws/mergeable_points.hpp"
 #include "cdbcm/laws/signorini_coulomb.hpp"

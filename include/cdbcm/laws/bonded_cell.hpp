@@ -25,14 +25,6 @@
 
 namespace cdbcm::laws {
 
-/// The Bonded Cell Method's cohesive interface law (models BondingLaw). An intact point of an
-/// interface of length l carries l/2 of it and is rigid-plastic: it sticks while its impulse lies
-/// inside the envelope
-/// \f[ -C_n \tfrac{l}{2} h \le R_n, \qquad |R_t| \le \max\!\big(0,\ \beta C_n \tfrac{l}{2} h + \mu R_n\big)
-/// \f] (Mohr-Coulomb; the capped envelope drops the \f$\mu R_n\f$ term), yields on it while the plastic
-/// displacement \f$\Delta\f$ accumulates, and breaks for good once
-/// \f$ \sqrt{\max(\Delta_n, 0)^2 + \Delta_t^2} \ge \epsilon \f$. Broken and never-bonded points follow
-/// the Friction law (Signorini-Coulomb with mu by default).
 /// Where an intact point's drift correction acts.
 enum class drift_stage : std::uint8_t {
   /// After the step, by moving the cells' positions (BondingLaw (B5), solver/drift_projection.hpp):
@@ -47,6 +39,14 @@ enum class drift_stage : std::uint8_t {
   velocity,
 };
 
+/// The Bonded Cell Method's cohesive interface law (models BondingLaw). An intact point of an
+/// interface of length l carries l/2 of it and is rigid-plastic: it sticks while its impulse lies
+/// inside the envelope
+/// \f[ -C_n \tfrac{l}{2} h \le R_n, \qquad |R_t| \le \max\!\big(0,\ \beta C_n \tfrac{l}{2} h + \mu R_n\big)
+/// \f] (Mohr-Coulomb; the capped envelope drops the \f$\mu R_n\f$ term), yields on it while the plastic
+/// displacement \f$\Delta\f$ accumulates, and breaks for good once
+/// \f$ \sqrt{\max(\Delta_n, 0)^2 + \Delta_t^2} \ge \epsilon \f$. Broken and never-bonded points follow
+/// the Friction law (Signorini-Coulomb with mu by default).
 template <ContactLaw Friction = signorini_coulomb>
 struct bonded_cell {
   /// Requirement (2) of ContactLaw.

@@ -50,13 +50,15 @@ namespace cdbcm::solver {
 /// the file comment). Its arrays are kept from step to step: no allocation once they have grown.
 class side_merge {
  public:
-  /// Relative tolerance of the merge's geometric tests: normals parallel to 1e-9, points within
-  /// 1e-9 of the side's extent of one straight line.
+  /// Largest difference of two unit normals of one side, per component.
   static constexpr double normal_tolerance = 1e-9;
+  /// Largest distance of a point from the straight line through the side's ends, as a fraction of
+  /// the side's extent.
   static constexpr double line_tolerance = 1e-9;
 
-  /// Sides merged by the last merge() and the points they removed from the sweep.
+  /// Sides merged by the last merge().
   std::uint32_t sides() const { return static_cast<std::uint32_t>(side_start_.size() - 1); }
+  /// Interior points the last merge() took out of the sweep.
   std::uint32_t removed_points() const { return removed_; }
 
   /// Merges the sides of the reduced problem in place. rows, states and status are the reduced
