@@ -127,8 +127,9 @@ struct numerics_config {
   double verlet_skin = 1.25e-4;  ///< neighbour-list skin (m)
   /// How bonded cells enter the contact solve: "cells" (every cell a body, every bonded point
   /// swept) or "rigid" (an intact fragment is one rigid body, its bonds checked exactly after the
-  /// solve; solver/rigid_fragments.hpp). Breakage is decided at the cell level either way.
-  std::string fragments = "cells";
+  /// solve; solver/rigid_fragments.hpp; the default since 2026-12-23, when their breakage statistics
+  /// agreed on the demo). Breakage is decided at the cell level either way.
+  std::string fragments = "rigid";
   /// With rigid fragments: 1 solves the points of one straight side between a locked fragment and
   /// another rigid body as the side's two extreme points (solver/side_merge.hpp), 0 sweeps them all.
   int merge_sides = 1;

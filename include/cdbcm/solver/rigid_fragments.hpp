@@ -62,7 +62,10 @@ enum class fragment_mode : std::uint8_t {
 
 /// Settings of the rigid-fragment solve.
 struct fragment_parameters {
-  fragment_mode mode = fragment_mode::cells;  ///< cells or rigid
+  /// cells or rigid. Rigid by default since 2026-12-23: on the demo over six seeds its breakage
+  /// statistics agree with the cell-level solve's within the seed scatter (docs/validation.md,
+  /// "The whole demo") at a fifth of the time.
+  fragment_mode mode = fragment_mode::rigid;
   /// Steps with every internal point intact and sticking before an unlocked fragment relocks (>= 1).
   int relock_steps = 20;
   /// Tolerance of the exact feasibility solve over a fragment's own points (velocity norm).
