@@ -179,6 +179,10 @@ TEST_CASE("fragments follow the bonds a run breaks, and the powder area stays ex
   simulation_parameters p = quiet_parameters();
   p.solver.tolerance = 1e-10;
   p.solver.check_every = 1;
+  // The cell-level solve: rigid fragments lock an intact particle at its first step and project
+  // its cells' velocities on the rigid motion, so the separation speed given here would be lost
+  // (docs/theory.md, "Rigid fragments", unlocking and relocking).
+  p.fragments.mode = solver::fragment_mode::cells;
   laws::bonded_cell<> law;
   law.c_n = 1e3;  // weak: the initial separation speed breaks it within a few steps
   bcm_simulation sim(p, law);

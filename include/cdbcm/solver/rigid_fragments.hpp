@@ -262,7 +262,7 @@ class rigid_fragments {
         total.max_change = r.max_change;
         break;
       }
-      merge_sides(s, law, time_step, velocity_floor, report);
+      merge_sides(s, law, order, time_step, velocity_floor, report);
       report.reduced_points = static_cast<std::uint32_t>(reduced_active_.size());
       const solve_report r = solver.template solve<Law, Sweep>(
           reduced_rows_, reduced_states_, reduced_status_, reduced_active_, reduced_velocities_, law, order,
@@ -664,10 +664,21 @@ class rigid_fragments {
   // The straight sides of the reduced problem solved as their two ends (solver/side_merge.hpp),
   // when the law says which points obey one law and the parameters ask for it. An offset may lie
   // 1e-3 of the velocity floor from the ends' interpolation (gaps affine to about 1e-12 m).
-  template <laws::ContactLaw Law>
-  void merge_sides(const fragment_step<typename Law::point_state>& s, const Law& law, double time_step,
-                   double velocity_floor, fragment_report& report) {
+  // Not with a parallel sweep order: with merged sides the partitioned order's trajectory changed
+  // with the thread count (test solver/sweep/partitioned, "one and two OpenMP threads"), which
+  // breaks its promise of bitwise determinism; until that is understood, merging is serial only.
+  template <laws::ContactLaw Law, class Sweep>
+  void merge_sides(const fragment_step<typename Law::point_state>& s, const Law& law, const Sweep& order,
+                   double time_step, double velocity_floor, fragment_report& report) {
     report.merged_sides = report.merged_points = 0;
+    side_merge_.clear();
+    if constexpr (sweep::ParallelSweepOrder<Sweep>) {
+      if constexpr (requires { order.parallel(); }) {
+        if (order.parallel()) return;
+      } else {
+        return;
+      }
+    }
     if constexpr (laws::HasMergeablePoints<Law>) {
       if (!params_.merge_sides) return;
       side_merge_.merge(

@@ -56,6 +56,14 @@ class side_merge {
   /// the side's extent.
   static constexpr double line_tolerance = 1e-9;
 
+  /// Forgets the last merge (spread() then writes nothing).
+  void clear() {
+    sides_.clear();
+    members_.clear();
+    side_start_.assign(1, 0);
+    removed_ = 0;
+  }
+
   /// Sides merged by the last merge().
   std::uint32_t sides() const { return static_cast<std::uint32_t>(side_start_.size() - 1); }
   /// Interior points the last merge() took out of the sweep.
