@@ -613,15 +613,8 @@ class simulation {
       if (infos_[a].source != contact_source::bond || status_[a] != laws::contact_status::stick) continue;
       const point_state& state = bond_points_[infos_[a].source_index].state;
       if (!law_type::is_bonded(state)) continue;
-      const solver::contact_row& c = rows_[a];
-      laws::local_problem p;
-      p.w_tt = c.w_tt;
-      p.w_tn = c.w_tn;
-      p.w_nn = c.w_nn;
-      p.gap = c.gap;
-      p.restitution_shift = c.shift;
-      p.theta_h = theta_h;
-      p.time_step = h;
+      // The law reads the point's block, gap and time step; b (the free velocity) does not enter.
+      const laws::local_problem p = solver::local_problem_of(rows_[a], {0, 0}, theta_h, h);
       const laws::velocity2 d = law_.drift_to_project(p, state);
       if (d.t != 0 || d.n != 0) drift_targets_.push_back({a, d});
     }
@@ -634,10 +627,9 @@ class simulation {
         if (g >= 0 && fragments_.locked(static_cast<std::size_t>(g)))
           drift_mobility_[b].inv_mass = drift_mobility_[b].inv_inertia = 0;
       }
-    solver::project_drift(rows_, drift_targets_, drift_mobility_, drift_projection_sweeps, drift_impulse_,
-                          drift_moves_);
+    solver::project_drift(rows_, drift_targets_, drift_mobility_, drift_projection_sweeps, drift_);
     for (body::body_index b = 0; b < bodies_.size(); ++b) {
-      const body::body_velocity& m = drift_moves_[b];
+      const body::body_velocity& m = drift_.moves[b];
       if (m.vx == 0 && m.vy == 0 && m.omega == 0) continue;
       bodies_.set_position(b, bodies_.position(b) + geometry::vec2(m.vx, m.vy), bodies_.angle(b) + m.omega);
     }
@@ -853,9 +845,8 @@ class simulation {
   std::vector<breakage_event> events_;
   std::vector<std::uint8_t> just_broke_;
   std::vector<solver::drift_target> drift_targets_;  // the drift projection's points, its
-  std::vector<body::body_velocity> drift_mobility_;  // bodies' mobilities,
-  std::vector<laws::impulse2> drift_impulse_;        // position impulses
-  std::vector<body::body_velocity> drift_moves_;     // and the bodies' displacements
+  std::vector<body::body_velocity> drift_mobility_;  // bodies' mobilities
+  solver::drift_workspace drift_;                    // and its buffers
   std::vector<double> point_work_;
   std::vector<double> bond_offset_t_;  // per bond point: tangential offset t.(x_i - x_j) (m)
   double impulse_floor_ = 0;

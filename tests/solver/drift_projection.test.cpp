@@ -36,9 +36,9 @@ TEST_SUITE("solver/drift_projection") {
                                   row_between(0, 1, {0.5, 0}, {0, 0.5}, {0, -0.5}, {0, 1})};
     // Close an opening of 1e-6 m at both points and a shear offset of 2e-7 m.
     const std::vector<drift_target> targets{{0, {2e-7, -1e-6}}, {1, {2e-7, -1e-6}}};
-    std::vector<laws::impulse2> impulse;
-    std::vector<body::body_velocity> moves;
-    project_drift(rows, targets, mobility, 30, impulse, moves);
+    drift_workspace w;
+    project_drift(rows, targets, mobility, 30, w);
+    const auto& moves = w.moves;
     for (std::size_t k = 0; k < rows.size(); ++k) {
       contact_row c = rows[k];
       const laws::velocity2 u = relative_velocity(c, moves[c.i], moves[c.j]);
@@ -55,17 +55,17 @@ TEST_SUITE("solver/drift_projection") {
     std::vector<contact_row> rows{row_between(0, 1, {-0.5, 0}, {0, 0.5}, {0, -0.5}, {0, 1}),
                                   row_between(0, 1, {0.5, 0}, {0, 0.5}, {0, -0.5}, {0, 1})};
     const std::vector<drift_target> targets{{0, {0, -1e-6}}, {1, {0, -1e-6}}};
-    std::vector<laws::impulse2> impulse;
-    std::vector<body::body_velocity> moves;
-    project_drift(rows, targets, mobility, 30, impulse, moves);
+    drift_workspace w;
+    project_drift(rows, targets, mobility, 30, w);
+    const auto& moves = w.moves;
     CHECK(moves[1].vx == 0);
     CHECK(moves[1].vy == 0);
     CHECK(moves[1].omega == 0);
     CHECK(moves[0].vy == doctest::Approx(-1e-6).epsilon(1e-9));
     // Both cells immovable (a locked fragment's internal point): nothing moves, nothing blows up.
     const std::vector<body::body_velocity> locked{{0, 0, 0, 0, 0}, {0, 0, 0, 0, 0}};
-    project_drift(rows, targets, locked, 30, impulse, moves);
+    project_drift(rows, targets, locked, 30, w);
     CHECK(moves[0].vy == 0);
-    CHECK(impulse[0].n == 0);
+    CHECK(w.position_impulse[0].n == 0);
   }
 }

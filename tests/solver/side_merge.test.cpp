@@ -23,11 +23,15 @@ struct side_scene {
   std::vector<geometry::vec2> positions;
   std::vector<body::body_velocity> bodies{{0.1, -0.2, 0.3, 1.0 / 2, 1.0 / 0.4},
                                           {0, 0, 0, 1.0 / 5, 1.0 / 0.9}};
-  side_scene(const std::vector<double>& xs, const std::vector<double>& r_n, int flipped) {
+  // slope: the points lie on y = slope x, a side tilted against the normal's reference edge (the
+  // narrow phase puts points on either body within the gap); ratio: per point r_t / r_n (0.3 if
+  // empty).
+  side_scene(const std::vector<double>& xs, const std::vector<double>& r_n, int flipped, double slope = 0,
+             const std::vector<double>& ratio = {}) {
     const geometry::vec2 x0(0.1, 0.5), x1(-0.2, -0.6);
     for (std::size_t k = 0; k < xs.size(); ++k) {
       const bool flip = static_cast<int>(k) == flipped;
-      const geometry::vec2 xc(xs[k], 0), n = flip ? geometry::vec2(0, -1) : geometry::vec2(0, 1);
+      const geometry::vec2 xc(xs[k], slope * xs[k]), n = flip ? geometry::vec2(0, -1) : geometry::vec2(0, 1);
       const geometry::vec2 t(-n.y(), n.x());
       contact_row c;
       c.i = flip ? 1 : 0;
@@ -41,7 +45,7 @@ struct side_scene {
       c.rnj = geometry::cross(xc - xj, n);
       set_delassus_block(c, bodies[c.i], bodies[c.j]);
       c.r_n = r_n[k];
-      c.r_t = 0.3 * r_n[k];
+      c.r_t = (ratio.empty() ? 0.3 : ratio[k]) * r_n[k];
       rows.push_back(c);
       states.push_back({0.4});
       status.push_back(laws::contact_status::stick);
@@ -120,6 +124,60 @@ TEST_SUITE("solver/side_merge") {
     }
   }
 
+  TEST_CASE(
+      "a tilted side: the spread keeps the tangential impulses' moment, so merging it again gives the same "
+      "ends") {
+    // On y = 0.02 x the tangential impulses have moment arms that vary along the side. With one
+    // ratio r_t / r_n the ends are parallel and the proportional spread keeps the moment; with
+    // another ratio near end B a proportional spread would move it, and the ends keep theirs.
+    const std::vector<double> xs{-0.4, -0.1, 0.05, 0.2, 0.4};
+    for (const double far_ratio : {0.3, 0.1}) {
+      CAPTURE(far_ratio);
+      const std::vector<double> rn{1.0, 0.8, 0.7, 0.9, 1.1}, ratio{0.3, 0.3, 0.3, far_ratio, far_ratio};
+      side_scene s(xs, rn, 2, 0.02, ratio);
+      const auto before = s.load_on_0(s.rows);
+      const std::vector<contact_row> original = s.rows;
+      side_merge m;
+      m.merge(
+          s.rows, s.states, s.status, s.origin, s.positions, std::span<body::body_velocity>(s.bodies),
+          laws::signorini_coulomb{}, [](std::uint32_t) { return true; }, 1e-9, 1e-5);
+      REQUIRE(m.removed_points() == 3);
+      std::vector<contact_row> spread = original;
+      std::vector<laws::contact_status> status(original.size(), laws::contact_status::open);
+      for (std::size_t k = 0; k < s.rows.size(); ++k) {
+        spread[s.origin[k]].r_t = s.rows[k].r_t;
+        spread[s.origin[k]].r_n = s.rows[k].r_n;
+      }
+      m.spread(s.rows, s.status, spread, status);
+      side_scene whole(xs, {0, 0, 0, 0, 0}, 2, 0.02);
+      double interior = 0;
+      for (std::size_t k = 0; k < spread.size(); ++k) {
+        CHECK(spread[k].r_n >= 0);
+        CHECK(std::abs(spread[k].r_t) <= 0.4 * spread[k].r_n + 1e-15);
+        if (k != 0 && k + 1 != spread.size()) interior += spread[k].r_n;
+        whole.rows[k].r_t = spread[k].r_t;
+        whole.rows[k].r_n = spread[k].r_n;
+      }
+      if (far_ratio == 0.3)
+        CHECK(interior > 0.5);
+      else
+        CHECK(interior == 0);
+      const auto spread_load = whole.load_on_0(whole.rows);
+      for (int x = 0; x < 3; ++x) CHECK(spread_load[x] == doctest::Approx(before[x]).epsilon(1e-12));
+      const std::vector<contact_row> ends = s.rows;
+      side_merge again;
+      again.merge(
+          whole.rows, whole.states, whole.status, whole.origin, whole.positions,
+          std::span<body::body_velocity>(whole.bodies), laws::signorini_coulomb{},
+          [](std::uint32_t) { return true; }, 1e-9, 1e-5);
+      REQUIRE(whole.rows.size() == 2);
+      for (std::size_t k = 0; k < 2; ++k) {
+        CHECK(whole.rows[k].r_n == doctest::Approx(ends[k].r_n).epsilon(1e-12));
+        CHECK(whole.rows[k].r_t == doctest::Approx(ends[k].r_t).epsilon(1e-12));
+      }
+    }
+  }
+
   TEST_CASE("no merge off the line, across a gap sign, with another law, or for fewer than three points") {
     const std::vector<double> xs{-0.4, -0.1, 0.05, 0.2, 0.4}, rn{1, 1, 1, 1, 1};
     const auto merged = [](side_scene& s) {
@@ -130,7 +188,7 @@ TEST_SUITE("solver/side_merge") {
       return m.removed_points();
     };
     side_scene off(xs, rn, -1);
-    off.positions[2] = {0.05, 1e-3};  // 1e-3 above the line: beyond 1e-4 of the side's extent
+    off.positions[2] = {0.05, 1e-3};  // 1e-3 above the line: beyond 1e-9 of the side's extent
     CHECK(merged(off) == 0);
     side_scene gaps(xs, rn, -1);
     gaps.rows[1].gap = 1e-6;  // one point open, the others closed: the offsets are not affine

@@ -62,7 +62,9 @@ concept ContactLaw = std::copyable<L> && std::default_initializable<L> && requir
 ///  (B5) law.drift_to_project(problem, state) -> velocity2: the relative displacement (t, n) (m) the
 ///       simulator gives an intact point that sticks at the end of the step by moving its cells'
 ///       positions, not their velocities (solver/drift_projection.hpp; HasDriftProjection). A law
-///       that corrects its drift in the velocity solve returns zero or leaves (B5) out.
+///       that corrects its drift in the velocity solve returns zero or leaves (B5) out. The
+///       problem holds the point's final block W, gap, restitution_shift and time step; its b is
+///       that of a zero relative velocity (the solve is over) and is not meant to be read.
 template <class L>
 concept BondingLaw = ContactLaw<L> &&
     requires(const L& law, typename L::point_state& s, const velocity2& u, contact_status status, double x) {

@@ -38,34 +38,46 @@ struct drift_target {
   laws::velocity2 d{0, 0};  ///< relative displacement (t, n) to give the point (m)
 };
 
-/// Solves the projection of the file comment over `targets` and returns each body's displacement
-/// in `moves` (vx, vy: m; omega: rad), sized like `mobility` (each body's inverse mass and inertia
-/// in its inv_mass, inv_inertia fields). The wall terms of the rows are ignored (bonds join two
-/// bodies). Allocates nothing once `position_impulse` and `moves` have grown.
+/// The projection's buffers, kept between steps so that a step allocates nothing once they have
+/// grown.
+struct drift_workspace {
+  std::vector<laws::impulse2> position_impulse;  ///< per target: its position impulse P (kg m)
+  std::vector<contact_row> blocks;               ///< per target: its row with the movable bodies' W
+  std::vector<body::body_velocity> moves;        ///< per body: vx, vy (m) and omega (rad) of its move
+};
+
+/// Solves the projection of the file comment over `targets` and leaves each body's displacement in
+/// `w.moves` (vx, vy: m; omega: rad), sized like `mobility` (each body's inverse mass and inertia
+/// in its inv_mass, inv_inertia fields), and each target's position impulse in
+/// `w.position_impulse`. The wall terms of the rows are ignored (bonds join two bodies). The
+/// Delassus block of the movable bodies is built once per target, not once per sweep.
 inline void project_drift(std::span<const contact_row> rows, std::span<const drift_target> targets,
-                          std::span<const body::body_velocity> mobility, int sweeps,
-                          std::vector<laws::impulse2>& position_impulse,
-                          std::vector<body::body_velocity>& moves) {
-  moves.resize(mobility.size());
+                          std::span<const body::body_velocity> mobility, int sweeps, drift_workspace& w) {
+  w.moves.resize(mobility.size());
   for (std::size_t b = 0; b < mobility.size(); ++b)
-    moves[b] = {0, 0, 0, mobility[b].inv_mass, mobility[b].inv_inertia};
-  position_impulse.assign(targets.size(), {0, 0});
+    w.moves[b] = {0, 0, 0, mobility[b].inv_mass, mobility[b].inv_inertia};
+  w.position_impulse.assign(targets.size(), {0, 0});
+  w.blocks.resize(targets.size());
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    contact_row& c = w.blocks[k];
+    c = rows[targets[k].row];
+    c.wall_t = c.wall_n = 0;
+    // The Delassus block of the movable bodies only (a locked or kinematic cell does not move).
+    set_delassus_block(c, w.moves[c.i], w.moves[c.j]);
+  }
   for (int sweep = 0; sweep < sweeps; ++sweep) {
     for (std::size_t k = 0; k < targets.size(); ++k) {
       const drift_target& g = targets[k];
-      contact_row c = rows[g.row];
-      c.wall_t = c.wall_n = 0;
-      body::body_velocity& bi = moves[c.i];
-      body::body_velocity& bj = moves[c.j];
-      // The Delassus block of the movable bodies only (a locked or kinematic cell does not move).
-      set_delassus_block(c, bi, bj);
+      const contact_row& c = w.blocks[k];
+      body::body_velocity& bi = w.moves[c.i];
+      body::body_velocity& bj = w.moves[c.j];
       const laws::velocity2 u = relative_velocity(c, bi, bj);
       const double rt = g.d.t - u.t, rn = g.d.n - u.n;
       const double det = c.w_tt * c.w_nn - c.w_tn * c.w_tn;
       if (!(det > 0)) continue;
       const double pt = (c.w_nn * rt - c.w_tn * rn) / det, pn = (c.w_tt * rn - c.w_tn * rt) / det;
-      position_impulse[k].t += pt;
-      position_impulse[k].n += pn;
+      w.position_impulse[k].t += pt;
+      w.position_impulse[k].n += pn;
       apply_impulse(c, bi, bj, pt, pn);
     }
   }

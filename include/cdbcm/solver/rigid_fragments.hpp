@@ -73,7 +73,8 @@ struct fragment_parameters {
   /// Sweep cap of that solve; a fragment it cannot settle with every point sticking is unlocked.
   int check_max_iterations = 2000;
   /// Whether the points of one straight side between a locked fragment and another rigid body are
-  /// solved as the side's two extreme points (solver/side_merge.hpp; exact up to the gap's lever arm).
+  /// solved as the side's two extreme points and spread back with the same force and moment
+  /// (solver/side_merge.hpp).
   bool merge_sides = true;
 
   /// Throws input_error naming the field of a value out of range.

@@ -26,10 +26,18 @@
 // The spread back. The end impulses fix the side's force and moment, not how they distribute over
 // its points (Contact Dynamics' indeterminacy of hyperstatic contacts). The points get the linear
 // profile r_n(s) = alpha + beta s of that force and moment, and tangential impulses proportional
-// to it, which keeps every point in its cone; if the profile would pull anywhere (a resultant
-// near one end), the ends keep their impulses and the interior gets none. Merging the spread
-// impulses again gives the same end impulses (a force and moment on a line have one two-point
-// representation), so a warm start survives the round trip.
+// to it, which keeps every point in its cone. On a side whose points lie on the normal's reference
+// line (delta constant) that keeps the moment exactly: a tangential impulse's arm is the same
+// everywhere. On a tilted side (delta affine with a slope, the usual case: the narrow phase puts
+// points on either body within the gap) a tangential impulse's moment arm varies, and the
+// proportional spread keeps the moment only if the two end impulses are parallel (one ratio
+// r_t / r_n). Otherwise no spread inside the cone the two ends span keeps both sums: writing each
+// point's impulse as a_k e_A + b_k e_B with a_k, b_k >= 0, sum(phi_k a_k) = 0 forces a to sit at
+// end A, and b at end B. So there, as where the normal profile would pull (a resultant near one
+// end), the ends keep their impulses and the interior gets none (about 2 % of the demo's sides).
+// Either way the spread impulses have the ends' force and moment exactly, so merging them again
+// gives the same end impulses (a force and moment on a line have one two-point representation)
+// and a warm start survives the round trip.
 
 #include <algorithm>
 #include <array>
@@ -55,6 +63,9 @@ class side_merge {
   /// Largest distance of a point from the straight line through the side's ends, as a fraction of
   /// the side's extent.
   static constexpr double line_tolerance = 1e-9;
+  /// Largest sine of the angle between a tilted side's two end impulses for which the proportional
+  /// spread counts as keeping the tangential moment.
+  static constexpr double parallel_tolerance = 1e-9;
 
   /// Forgets the last merge (spread() then writes nothing).
   void clear() {
@@ -154,9 +165,18 @@ class side_merge {
         spread2 += (members_[m].phi - mean) * (members_[m].phi - mean);
       const double alpha = force_n / count;
       const double beta = (moment_n - mean * force_n) / spread2;
+      const auto normal_at = [&](double phi) { return alpha + beta * (phi - mean); };
       bool nonnegative = force_n > 0;
       for (std::uint32_t m = first; m < last && nonnegative; ++m)
-        nonnegative = alpha + beta * (members_[m].phi - mean) >= 0;
+        nonnegative = normal_at(members_[m].phi) >= 0;
+      // On a tilted side the proportional spread keeps the tangential moment only if the two ends'
+      // impulses are parallel; otherwise the only exact spread inside their cones is the ends'
+      // own (file comment).
+      if (nonnegative && s.tilted) {
+        const double cross = ea.r_t * eb.r_n - eb.r_t * ea.r_n;
+        const double scale = std::hypot(ea.r_t, ea.r_n) * std::hypot(eb.r_t, eb.r_n);
+        nonnegative = std::abs(cross) <= parallel_tolerance * scale;
+      }
       const laws::contact_status flowing = is_sliding(reduced_status[s.a])   ? reduced_status[s.a]
                                            : is_sliding(reduced_status[s.b]) ? reduced_status[s.b]
                                                                              : laws::contact_status::stick;
@@ -168,7 +188,7 @@ class side_merge {
           status[x.row] = laws::contact_status::open;
           continue;
         }
-        const double r_n = alpha + beta * (x.phi - mean);
+        const double r_n = normal_at(x.phi);
         rows[x.row].r_n = r_n;
         rows[x.row].r_t = force_t * (r_n / force_n);
         status[x.row] = r_n > 0 ? flowing : laws::contact_status::open;
@@ -179,6 +199,7 @@ class side_merge {
  private:
   struct side {
     std::uint32_t a = 0, b = 0;  // reduced indices of the two ends
+    bool tilted = false;         // delta has a slope along the side (file comment)
   };
   struct member {
     std::uint32_t row = 0;  // origin index
@@ -286,7 +307,7 @@ class side_merge {
       ++removed_;
     }
     sides_.resize(side_start_.size());
-    sides_.back() = {ga.k, gb.k};
+    sides_.back() = {ga.k, gb.k, std::abs(delta_b - delta_a) > line_tolerance * extent};
     for (std::size_t q = 0; q < group_.size(); ++q) {
       const line_point& g = group_[q];
       members_.push_back({origin_of(g.k), (g.s - ga.s) / extent, q == 0 || q + 1 == group_.size()});

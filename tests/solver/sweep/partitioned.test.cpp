@@ -54,7 +54,11 @@ cdbcm::simulation_parameters wall_parameters(int max_iterations) {
 
 template <class Config = bonded_config>
 cdbcm::simulation<Config> make_wall(typename Config::sweep_order order, int nx, int ny) {
-  const cdbcm::simulation_parameters p = wall_parameters(100);
+  cdbcm::simulation_parameters p = wall_parameters(100);
+  // The cell-level solve: these scenes test the partitioned sweep over bonded points (with the
+  // default rigid fragments the whole wall would be one locked body and its points leave the
+  // sweep). The rigid-fragment solve on parts has its own scene below.
+  p.fragments.mode = cdbcm::solver::fragment_mode::cells;
   cdbcm::simulation<Config> sim(
       p, cdbcm::laws::bonded_cell<>{.c_n = 2e3, .beta = 1, .epsilon = 1e-6, .mu = 0.4}, {}, order);
   sim.add_plane(cdbcm::body::plane_wall{{0, 0}, {0, 1}, {0, 0}});
