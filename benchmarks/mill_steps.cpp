@@ -18,7 +18,8 @@
 // granular flow is chaotic), which makes whole runs in different orders compare different states.
 // The last lines then give, per order, the mean and 99th percentile of the sweeps, the steps at the
 // cap and the solve time per step. compare.merge_sides=0|1 adds such a copy solved in the run's
-// order with side merging of the rigid-fragment solve off or on (solver/side_merge.hpp).
+// order with side merging of the rigid-fragment solve off or on (solver/side_merge.hpp), and
+// compare.park_open=0|1 one with open points swept or parked (solver/open_parking.hpp).
 //
 // Saved states, so that solvers are compared from the same flowing bed: state.save=FILE writes the
 // state after the STEPS steps; state.load=FILE starts from it instead of settling (same PRESET and
@@ -90,6 +91,8 @@ int main(int argc, char** argv) {
         anderson_depth = std::stoi(arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "compare.merge_sides") {
         compared.push_back("merge_sides=" + arg.substr(eq + 1));
+      } else if (arg.substr(0, eq) == "compare.park_open") {
+        compared.push_back("park_open=" + arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "compare.sweeps") {
         std::string list = arg.substr(eq + 1);
         for (std::size_t from = 0; from <= list.size();) {
@@ -133,6 +136,7 @@ int main(int argc, char** argv) {
     struct shadow_record {
       solver::sweep::selectable order;
       int merge_sides = -1;  // 0 or 1 to solve the copy with side merging off or on; -1 as the run
+      int park_open = -1;    // 0 or 1 to solve the copy with open points swept or parked; -1 as the run
       std::vector<int> sweeps;
       long capped = 0;
       double solve = 0;
@@ -140,13 +144,18 @@ int main(int argc, char** argv) {
     std::vector<shadow_record> shadows;
     for (const std::string& name : compared) {
       if (name.rfind("merge_sides=", 0) == 0) {
-        shadows.push_back({sim.sweep_order(), std::stoi(name.substr(12)), {}, 0, 0.0});
+        shadows.push_back({sim.sweep_order(), std::stoi(name.substr(12)), -1, {}, 0, 0.0});
+        continue;
+      }
+      if (name.rfind("park_open=", 0) == 0) {
+        shadows.push_back({sim.sweep_order(), -1, std::stoi(name.substr(10)), {}, 0, 0.0});
         continue;
       }
       shadows.push_back({solver::sweep::selectable(solver::sweep::parse_sweep_kind(name, "compare.sweeps"),
                                                    static_cast<std::uint32_t>(c.numerics.sweep_block),
                                                    static_cast<std::uint32_t>(c.numerics.sweep_parts),
                                                    c.numerics.sweep_threads),
+                         -1,
                          -1,
                          {},
                          0,
@@ -160,7 +169,7 @@ int main(int argc, char** argv) {
                 std::chrono::duration<double>(clock::now() - t_build).count());
     std::fflush(stdout);
     double solve = 0, detection = 0, prepare = 0, check = 0, reduce = 0, reduced_points = 0, points = 0,
-           merged_sides = 0, merged_points = 0;
+           merged_sides = 0, merged_points = 0, parked = 0, released = 0;
     long sweeps = 0, subspace = 0, unlocks = 0, resolves = 0, checks = 0, capped = 0;
     const auto t0 = clock::now();
     for (long s = 0; s < steps; ++s) {
@@ -168,6 +177,11 @@ int main(int argc, char** argv) {
         auto copy = sim;
         copy.set_sweep_order(shadow.order);
         if (shadow.merge_sides >= 0) copy.set_merge_sides(shadow.merge_sides != 0);
+        if (shadow.park_open >= 0) {
+          solver::solver_parameters sp = copy.parameters().solver;
+          sp.park_open = shadow.park_open != 0;
+          copy.set_solver_parameters(sp);
+        }
         const step_report q = copy.step();
         shadow.sweeps.push_back(q.solve.iterations);
         shadow.capped += !q.solve.converged;
@@ -197,6 +211,8 @@ int main(int argc, char** argv) {
       merged_sides += r.fragments.merged_sides;
       merged_points += r.fragments.merged_points;
       points += r.solve.active_points;
+      parked += r.solve.parked_points;
+      released += r.solve.released_points;
       resolves += r.fragments.resolves;
       checks += r.fragments.checks;
     }
@@ -222,8 +238,8 @@ int main(int argc, char** argv) {
     }
     std::printf(
         "points per step: %.0f, of them in the reduced sweep (rigid fragments) %.0f, after %.0f merged sides "
-        "took out %.0f\n",
-        per(points), per(reduced_points), per(merged_sides), per(merged_points));
+        "took out %.0f; open points parked out of the sweep %.0f, released into it %.2f\n",
+        per(points), per(reduced_points), per(merged_sides), per(merged_points), per(parked), per(released));
     if (sim.sweep_order().parallel()) {
       const auto& tuner = sim.sweep_order().thread_choice();
       std::printf(

@@ -354,7 +354,8 @@ class simulation {
     const solver::solver_parameters& sp = params_.solver;
     // The depth only where it matters, so that the checkpoints of the other methods stay as they were.
     const double method = static_cast<double>(sp.method) + 1e-9 * sp.subspace_interval +
-                          (sp.method == solver::solver_method::anderson ? 1e-12 * sp.anderson_depth : 0.0);
+                          (sp.method == solver::solver_method::anderson ? 1e-12 * sp.anderson_depth : 0.0) +
+                          0.25 * sp.park_open;
     const double tag[15] = {params_.time_step,
                             params_.theta,
                             params_.gravity.x(),

@@ -12,6 +12,7 @@
 #include "cdbcm/solver/linear_solver.hpp"
 #include "cdbcm/solver/natural_map_error.hpp"
 #include "cdbcm/solver/nlgs.hpp"
+#include "cdbcm/solver/open_parking.hpp"
 #include "cdbcm/solver/parameters.hpp"
 #include "cdbcm/solver/rigid_fragments.hpp"
 #include "cdbcm/solver/side_merge.hpp"

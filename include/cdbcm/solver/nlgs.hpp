@@ -33,6 +33,7 @@
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/solver/contact_row.hpp"
 #include "cdbcm/solver/detail/openmp.hpp"
+#include "cdbcm/solver/open_parking.hpp"
 #include "cdbcm/solver/parameters.hpp"
 #include "cdbcm/solver/sweep/concepts.hpp"
 #include "cdbcm/solver/sweep/parallel_concepts.hpp"
@@ -181,6 +182,7 @@ struct nlgs_workspace {
   std::vector<laws::velocity2> settled;       ///< each point's relative velocity right after its last solve
   std::vector<detail::sweep_sums> part_sums;  ///< per part of a parallel sweep order
   std::vector<detail::line_velocity> lines;   ///< the velocities, one per cache line, for a parallel sweep
+  open_parking parking;                       ///< the open points held out of a serial sweep
 };
 
 /// What a solver built on nlgs_solve's serial sweeps does around each sweep; this default does
@@ -312,22 +314,55 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
     }
   }
   {
-    work.order.assign(active.begin(), active.end());
-    const std::span<std::uint32_t> sequence(work.order);
-    for (int sweep = 0; sweep < params.max_iterations; ++sweep) {
+    // Open points parked out of the sweep (solver/open_parking.hpp), checked at every checked sweep.
+    work.order.clear();
+    work.parking.reset_released();
+    if (params.park_open)
+      work.parking.split(std::span<const contact_row>(rows), states, active,
+                         std::span<const body::body_velocity>(bodies), law, theta_h, time_step, work.order);
+    else
+      work.order.assign(active.begin(), active.end());
+    const bool parking = params.park_open && work.parking.parked() > 0;
+    // A point released at the cap's checked sweep earns the solve check_every more sweeps, once, so
+    // that it is visited like the others before an unconverged solve stops.
+    int limit = params.max_iterations;
+    bool extended = false;
+    for (int sweep = 0; sweep < limit; ++sweep) {
       hooks.before_sweep(sweep);
+      const std::span<std::uint32_t> sequence(work.order);
       if (hooks_type::arrange_every_sweep || sweep == 0) order.arrange(sequence, sweep);
       const bool measure = checked(sweep) && (!by_velocity || sweep > 0);
       const bool record = by_velocity && checked(sweep + 1);
-      const detail::sweep_sums sums = pass.template run<false>(sequence, measure, record);
+      detail::sweep_sums sums = pass.template run<false>(sequence, measure, record);
       report.iterations = sweep + 1;
-      if (measure && detail::residuals_converged(report, sums, by_velocity, n_active, params, impulse_floor,
-                                                 velocity_floor)) {
+      bool released = false;
+      if (parking && checked(sweep)) {
+        const parked_sums extra = work.parking.check(
+            std::span<const contact_row>(rows), states, std::span<const body::body_velocity>(bodies), law,
+            theta_h, time_step, by_velocity, work.settled, work.order, released);
+        if (measure) {
+          sums.change += extra.change;
+          sums.max_change = std::max(sums.max_change, extra.max_change);
+        }
+        if (released && sweep + 1 >= limit && !extended) {
+          limit = sweep + 1 + params.check_every;
+          extended = true;
+        }
+      }
+      if (parking && record)
+        work.parking.record(std::span<const contact_row>(rows), std::span<const body::body_velocity>(bodies),
+                            work.settled);
+      if (measure &&
+          detail::residuals_converged(report, sums, by_velocity, n_active, params, impulse_floor,
+                                      velocity_floor) &&
+          !released) {
         report.converged = true;
         break;
       }
       hooks.after_sweep(sweep);
     }
+    report.parked_points = static_cast<std::uint32_t>(parking ? work.parking.parked() : 0);
+    report.released_points = parking ? work.parking.released() : 0;
   }
   return report;
 }

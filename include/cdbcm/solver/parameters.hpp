@@ -51,6 +51,10 @@ struct solver_parameters {
   solver_method method = solver_method::nlgs;  ///< Gauss-Seidel alone, or with subspace solves
   int subspace_interval = 10;                  ///< sweeps between two subspace solves (method subspace), >= 1
   int anderson_depth = 5;                      ///< sweeps mixed by method anderson, >= 1
+  /// Whether open points with no impulse that are not closing are held out of a serial sweep and
+  /// checked at every checked sweep instead (solver/open_parking.hpp; exact: a parked point the law
+  /// asks an impulse of rejoins the sweep). Parallel sweep orders sweep every point.
+  bool park_open = true;
 
   /// Throws input_error naming the field (solver.tolerance, ...) of a value out of range.
   void validate() const {
@@ -68,12 +72,14 @@ struct solver_parameters {
 /// What one contact solve did. A step never fails silently: converged says whether the
 /// tolerance was met within max_iterations.
 struct solve_report {
-  int iterations = 0;               ///< sweeps done
-  bool converged = true;            ///< tolerance met (true when there was nothing to solve)
-  double mean_change = 0;           ///< e_mean of the last checked sweep
-  double max_change = 0;            ///< e_max of the last checked sweep
-  std::uint32_t active_points = 0;  ///< points in the sweep
-  int subspace_solves = 0;          ///< sparse linear solves done (method subspace)
+  int iterations = 0;                 ///< sweeps done
+  bool converged = true;              ///< tolerance met (true when there was nothing to solve)
+  double mean_change = 0;             ///< e_mean of the last checked sweep
+  double max_change = 0;              ///< e_max of the last checked sweep
+  std::uint32_t active_points = 0;    ///< points in the sweep
+  int subspace_solves = 0;            ///< sparse linear solves done (method subspace)
+  std::uint32_t parked_points = 0;    ///< open points held out of the sweep at its end (park_open)
+  std::uint32_t released_points = 0;  ///< parked points the law asked an impulse of, swept since
 };
 
 }  // namespace cdbcm::solver

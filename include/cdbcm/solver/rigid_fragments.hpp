@@ -261,6 +261,8 @@ class rigid_fragments {
         total.converged = r.converged;
         total.mean_change = r.mean_change;
         total.max_change = r.max_change;
+        total.parked_points = r.parked_points;
+        total.released_points += r.released_points;
         break;
       }
       merge_sides(s, law, order, time_step, velocity_floor, report);
@@ -273,6 +275,8 @@ class rigid_fragments {
       total.converged = r.converged;
       total.mean_change = r.mean_change;
       total.max_change = r.max_change;
+      total.parked_points = r.parked_points;
+      total.released_points += r.released_points;
       const auto t2 = clock::now();
       write_back(s, bodies);
       const auto t3 = clock::now();
