@@ -18,7 +18,9 @@ namespace cdbcm::solver::sweep {
 ///      and the step index; everything random must come from it (bitwise reproducibility).
 ///  (4) order.arrange(indices, sweep) is called before sweep number `sweep` (0-based) of the step
 ///      with indices holding a permutation of the points to visit; it reorders it in place and
-///      may not allocate.
+///      may not allocate. Within one solve the points may grow between two sweeps (an open point
+///      released into the sweep, solver/open_parking.hpp, is appended): an order that keeps
+///      state from an earlier sweep must accept a longer sequence.
 template <class S>
 concept SweepOrder = std::copyable<S> && std::default_initializable<S> && requires {
   { S::name } -> std::convertible_to<std::string_view>;
