@@ -69,6 +69,39 @@ struct side_scene {
     return f;
   }
 };
+
+// Merges scene s with the frictional law and the tests' tolerances.
+void merge_scene(side_merge& m, side_scene& s) {
+  m.merge(
+      s.rows, s.states, s.status, s.origin, s.positions, std::span<body::body_velocity>(s.bodies),
+      laws::signorini_coulomb{}, [](std::uint32_t) { return true; }, 1e-9, 1e-5);
+}
+
+// The rows of the unmerged problem `original` with the impulses m spreads back from the merged
+// scene; `status` gets the spread statuses.
+std::vector<contact_row> spread_back(const side_merge& m, const side_scene& merged,
+                                     const std::vector<contact_row>& original,
+                                     std::vector<laws::contact_status>& status) {
+  std::vector<contact_row> spread = original;
+  status.assign(original.size(), laws::contact_status::open);
+  for (std::size_t k = 0; k < merged.rows.size(); ++k) {
+    spread[merged.origin[k]].r_t = merged.rows[k].r_t;
+    spread[merged.origin[k]].r_n = merged.rows[k].r_n;
+  }
+  m.spread(merged.rows, merged.status, spread, status);
+  return spread;
+}
+
+// Merging the spread impulses of `whole` again gives the same two ends (the warm start survives).
+void check_merges_back_to(side_scene& whole, const std::vector<contact_row>& ends) {
+  side_merge again;
+  merge_scene(again, whole);
+  REQUIRE(whole.rows.size() == 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    CHECK(whole.rows[k].r_n == doctest::Approx(ends[k].r_n).epsilon(1e-12));
+    CHECK(whole.rows[k].r_t == doctest::Approx(ends[k].r_t).epsilon(1e-12));
+  }
+}
 }  // namespace
 
 TEST_SUITE("solver/side_merge") {
@@ -78,9 +111,7 @@ TEST_SUITE("solver/side_merge") {
     const std::vector<body::body_velocity> v0 = s.bodies;
     const std::vector<contact_row> original = s.rows;
     side_merge m;
-    m.merge(
-        s.rows, s.states, s.status, s.origin, s.positions, std::span<body::body_velocity>(s.bodies),
-        laws::signorini_coulomb{}, [](std::uint32_t) { return true; }, 1e-9, 1e-5);
+    merge_scene(m, s);
     CHECK(m.sides() == 1);
     CHECK(m.removed_points() == 3);
     REQUIRE(s.rows.size() == 2);
@@ -93,13 +124,8 @@ TEST_SUITE("solver/side_merge") {
     }
     // Spread back: every point gets a nonnegative share, the side's force and moment kept, and the
     // tangential impulse in proportion (inside each point's cone).
-    std::vector<contact_row> spread = original;
-    std::vector<laws::contact_status> status(original.size(), laws::contact_status::open);
-    for (std::size_t k = 0; k < s.rows.size(); ++k) {
-      spread[s.origin[k]].r_t = s.rows[k].r_t;
-      spread[s.origin[k]].r_n = s.rows[k].r_n;
-    }
-    m.spread(s.rows, s.status, spread, status);
+    std::vector<laws::contact_status> status;
+    const std::vector<contact_row> spread = spread_back(m, s, original, status);
     side_scene whole({-0.4, -0.1, 0.05, 0.2, 0.4}, {0, 0, 0, 0, 0}, 2);
     for (std::size_t k = 0; k < spread.size(); ++k) {
       CHECK(spread[k].r_n >= 0);
@@ -110,18 +136,7 @@ TEST_SUITE("solver/side_merge") {
     }
     const auto spread_load = whole.load_on_0(whole.rows);
     for (int x = 0; x < 3; ++x) CHECK(spread_load[x] == doctest::Approx(before[x]).epsilon(1e-12));
-    // Merging the spread impulses again gives the same ends (the warm start survives).
-    const std::vector<contact_row> ends = s.rows;
-    side_merge again;
-    again.merge(
-        whole.rows, whole.states, whole.status, whole.origin, whole.positions,
-        std::span<body::body_velocity>(whole.bodies), laws::signorini_coulomb{},
-        [](std::uint32_t) { return true; }, 1e-9, 1e-5);
-    REQUIRE(whole.rows.size() == 2);
-    for (std::size_t k = 0; k < 2; ++k) {
-      CHECK(whole.rows[k].r_n == doctest::Approx(ends[k].r_n).epsilon(1e-12));
-      CHECK(whole.rows[k].r_t == doctest::Approx(ends[k].r_t).epsilon(1e-12));
-    }
+    check_merges_back_to(whole, s.rows);
   }
 
   TEST_CASE(
@@ -131,24 +146,18 @@ TEST_SUITE("solver/side_merge") {
     // ratio r_t / r_n the ends are parallel and the proportional spread keeps the moment; with
     // another ratio near end B a proportional spread would move it, and the ends keep theirs.
     const std::vector<double> xs{-0.4, -0.1, 0.05, 0.2, 0.4};
-    for (const double far_ratio : {0.3, 0.1}) {
-      CAPTURE(far_ratio);
+    for (const bool parallel : {true, false}) {
+      CAPTURE(parallel);
+      const double far_ratio = parallel ? 0.3 : 0.1;
       const std::vector<double> rn{1.0, 0.8, 0.7, 0.9, 1.1}, ratio{0.3, 0.3, 0.3, far_ratio, far_ratio};
       side_scene s(xs, rn, 2, 0.02, ratio);
       const auto before = s.load_on_0(s.rows);
       const std::vector<contact_row> original = s.rows;
       side_merge m;
-      m.merge(
-          s.rows, s.states, s.status, s.origin, s.positions, std::span<body::body_velocity>(s.bodies),
-          laws::signorini_coulomb{}, [](std::uint32_t) { return true; }, 1e-9, 1e-5);
+      merge_scene(m, s);
       REQUIRE(m.removed_points() == 3);
-      std::vector<contact_row> spread = original;
-      std::vector<laws::contact_status> status(original.size(), laws::contact_status::open);
-      for (std::size_t k = 0; k < s.rows.size(); ++k) {
-        spread[s.origin[k]].r_t = s.rows[k].r_t;
-        spread[s.origin[k]].r_n = s.rows[k].r_n;
-      }
-      m.spread(s.rows, s.status, spread, status);
+      std::vector<laws::contact_status> status;
+      const std::vector<contact_row> spread = spread_back(m, s, original, status);
       side_scene whole(xs, {0, 0, 0, 0, 0}, 2, 0.02);
       double interior = 0;
       for (std::size_t k = 0; k < spread.size(); ++k) {
@@ -158,23 +167,13 @@ TEST_SUITE("solver/side_merge") {
         whole.rows[k].r_t = spread[k].r_t;
         whole.rows[k].r_n = spread[k].r_n;
       }
-      if (far_ratio == 0.3)
+      if (parallel)
         CHECK(interior > 0.5);
       else
         CHECK(interior == 0);
       const auto spread_load = whole.load_on_0(whole.rows);
       for (int x = 0; x < 3; ++x) CHECK(spread_load[x] == doctest::Approx(before[x]).epsilon(1e-12));
-      const std::vector<contact_row> ends = s.rows;
-      side_merge again;
-      again.merge(
-          whole.rows, whole.states, whole.status, whole.origin, whole.positions,
-          std::span<body::body_velocity>(whole.bodies), laws::signorini_coulomb{},
-          [](std::uint32_t) { return true; }, 1e-9, 1e-5);
-      REQUIRE(whole.rows.size() == 2);
-      for (std::size_t k = 0; k < 2; ++k) {
-        CHECK(whole.rows[k].r_n == doctest::Approx(ends[k].r_n).epsilon(1e-12));
-        CHECK(whole.rows[k].r_t == doctest::Approx(ends[k].r_t).epsilon(1e-12));
-      }
+      check_merges_back_to(whole, s.rows);
     }
   }
 
@@ -182,9 +181,7 @@ TEST_SUITE("solver/side_merge") {
     const std::vector<double> xs{-0.4, -0.1, 0.05, 0.2, 0.4}, rn{1, 1, 1, 1, 1};
     const auto merged = [](side_scene& s) {
       side_merge m;
-      m.merge(
-          s.rows, s.states, s.status, s.origin, s.positions, std::span<body::body_velocity>(s.bodies),
-          laws::signorini_coulomb{}, [](std::uint32_t) { return true; }, 1e-9, 1e-5);
+      merge_scene(m, s);
       return m.removed_points();
     };
     side_scene off(xs, rn, -1);
