@@ -21,6 +21,13 @@
 // order with side merging of the rigid-fragment solve off or on (solver/side_merge.hpp), and
 // compare.park_open=0|1 one with open points swept or parked (solver/open_parking.hpp).
 //
+// Clusters of persistently sticking contacts: diagnose.sticking=K counts, after every step, the
+// points that ended closed (R_n > 0) and sticking in each of the last K steps, joins the bodies
+// they touch (a drum point joins its body to the drum), and prints the averages per step: such
+// points, bodies held to the drum by them, clusters of two or more bodies not held (their count,
+// mean and largest size), and balls in either (the candidate of docs/performance.md, "The dense
+// bed": bodies moved as one rigid cluster).
+//
 // Saved states, so that solvers are compared from the same flowing bed: state.save=FILE writes the
 // state after the STEPS steps; state.load=FILE starts from it instead of settling (same PRESET and
 // D_CELL; the file keeps the solver settings it was written with, and the measured steps use
@@ -30,9 +37,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <numeric>
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <unordered_map>
 #include <vector>
 
 #include "cdbcm/io/atomic_file.hpp"
@@ -58,6 +67,97 @@ bool set_field(cdbcm::mill::mill_config& c, std::string_view name, const std::st
   });
   return found;
 }
+
+/// diagnose.sticking (file comment): how many steps each point has ended closed and sticking, and
+/// the clusters such points make.
+class sticking_clusters {
+ public:
+  template <class Sim>
+  void record(const Sim& sim, const std::vector<cdbcm::body::body_index>& balls, int k) {
+    using cdbcm::laws::contact_status;
+    const auto rows = sim.contacts();
+    const auto infos = sim.contact_infos();
+    const auto status = sim.contact_statuses();
+    const std::size_t n = sim.bodies().size();
+    const std::size_t drum = n;  // the union-find node of every drum
+    parent_.resize(n + 1);
+    std::iota(parent_.begin(), parent_.end(), std::size_t{0});
+    next_.clear();
+    std::size_t closed_sticking = 0, persistent = 0;
+    for (std::size_t a = 0; a < rows.size(); ++a) {
+      if (status[a] != contact_status::stick || !(rows[a].r_n > 0)) continue;
+      ++closed_sticking;
+      const std::uint64_t key = infos[a].key.pair * 0x9E3779B97F4A7C15ull ^ infos[a].key.feature;
+      const auto found = count_.find(key);
+      const int c = (found == count_.end() ? 0 : found->second) + 1;
+      next_[key] = c;
+      if (c < k) continue;
+      ++persistent;
+      const auto source = infos[a].source;
+      if (source == cdbcm::contact_source::drum)
+        join(rows[a].i, drum);
+      else if (source == cdbcm::contact_source::body_body)
+        join(rows[a].i, rows[a].j);
+    }
+    count_.swap(next_);
+    size_.assign(n + 1, 0);
+    for (std::size_t b = 0; b < n; ++b) ++size_[find(b)];
+    const std::size_t held = size_[find(drum)];
+    std::size_t groups = 0, grouped = 0, largest = 0;
+    for (std::size_t b = 0; b < n; ++b)
+      if (find(b) == b && b != find(drum) && size_[b] >= 2) {
+        ++groups;
+        grouped += size_[b];
+        largest = std::max(largest, size_[b]);
+      }
+    std::size_t balls_held = 0, balls_grouped = 0;
+    for (const auto b : balls) {
+      if (find(b) == find(drum))
+        ++balls_held;
+      else if (size_[find(b)] >= 2)
+        ++balls_grouped;
+    }
+    ++steps_;
+    points_ += static_cast<double>(rows.size());
+    closed_sticking_ += static_cast<double>(closed_sticking);
+    persistent_ += static_cast<double>(persistent);
+    held_ += static_cast<double>(held);
+    groups_ += static_cast<double>(groups);
+    grouped_ += static_cast<double>(grouped);
+    largest_ += static_cast<double>(largest);
+    balls_held_ += static_cast<double>(balls_held);
+    balls_grouped_ += static_cast<double>(balls_grouped);
+    bodies_ = static_cast<double>(n);
+  }
+
+  void print(int k) const {
+    const double s = std::max(1.0, static_cast<double>(steps_));
+    std::printf(
+        "sticking (K = %d steps): per step %.0f points, %.0f closed and sticking, %.0f of them in each of "
+        "the "
+        "last %d steps; of %.0f bodies %.1f held to the drum by them, %.1f in %.1f other clusters (mean size "
+        "%.1f, largest %.1f); balls held %.2f, in other clusters %.2f\n",
+        k, points_ / s, closed_sticking_ / s, persistent_ / s, k, bodies_, held_ / s, grouped_ / s,
+        groups_ / s, groups_ > 0 ? grouped_ / groups_ : 0.0, largest_ / s, balls_held_ / s,
+        balls_grouped_ / s);
+  }
+
+ private:
+  std::size_t find(std::size_t b) {
+    while (parent_[b] != b) b = parent_[b] = parent_[parent_[b]];
+    return b;
+  }
+  void join(std::size_t a, std::size_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+  std::unordered_map<std::uint64_t, int> count_, next_;
+  std::vector<std::size_t> parent_, size_;
+  long steps_ = 0;
+  double points_ = 0, closed_sticking_ = 0, persistent_ = 0, held_ = 0, groups_ = 0, grouped_ = 0,
+         largest_ = 0, balls_held_ = 0, balls_grouped_ = 0, bodies_ = 0;
+};
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,7 +173,7 @@ int main(int argc, char** argv) {
     c.numerics.fragments = argv[2];
     const long steps = std::atol(argv[3]);
     if (steps <= 0) throw input_error("STEPS", std::string("must be a positive integer, got ") + argv[3]);
-    int subspace_interval = 0, anderson_depth = 0;
+    int subspace_interval = 0, anderson_depth = 0, sticking_steps = 0;
     std::string save_path, load_path;
     std::vector<std::string> compared;  // compare.sweeps, then "merge_sides=N" for compare.merge_sides
     for (int k = 4; k < argc; ++k) {
@@ -89,6 +189,10 @@ int main(int argc, char** argv) {
         subspace_interval = std::stoi(arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "solver.anderson_depth") {
         anderson_depth = std::stoi(arg.substr(eq + 1));
+      } else if (arg.substr(0, eq) == "diagnose.sticking") {
+        sticking_steps = std::stoi(arg.substr(eq + 1));
+        if (sticking_steps < 1)
+          throw input_error("diagnose.sticking", "must be at least 1, got " + arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "compare.merge_sides") {
         compared.push_back("merge_sides=" + arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "compare.park_open") {
@@ -161,6 +265,7 @@ int main(int argc, char** argv) {
                          0,
                          0.0});
     }
+    sticking_clusters clusters;
     std::vector<int> per_step;
     // At the steps that reach the cap: which of the two bounds failed, and by how much.
     std::vector<double> capped_mean, capped_max;
@@ -189,6 +294,7 @@ int main(int argc, char** argv) {
       }
       const step_report r = sim.step();
       if (r.broken_points > 0) sample.particles.update(sim);
+      if (sticking_steps > 0) clusters.record(sim, sample.balls, sticking_steps);
       solve += r.solve_seconds;
       detection += r.detection_seconds;
       prepare += r.prepare_seconds;
@@ -249,6 +355,7 @@ int main(int argc, char** argv) {
           static_cast<unsigned long long>(tuner.segments()), 1e9 * tuner.seconds_per_visit_one(),
           1e9 * tuner.seconds_per_visit_many());
     }
+    if (sticking_steps > 0) clusters.print(sticking_steps);
     std::sort(per_step.begin(), per_step.end());
     const auto quantile = [&](double q) {
       return per_step[std::min(per_step.size() - 1,
