@@ -1,7 +1,8 @@
 // 03_crush_one_particle: diametral compression of one Bonded Cell Method particle (a pentagon, or a
-// 32-gon standing for a disk) between two flat platens closing at a constant speed
-// (scenarios/cdbcm_scenarios/crushing.hpp; physics.md validation case 14). The strength is the
-// largest platen force before the particle first splits in two or more fragments. Outputs in
+// 32-gon standing for a disk) between two flat platens closing at a constant speed, or (--loading
+// force) under a guided upper platen pushed by a ramping load (scenarios/cdbcm_scenarios/crushing.hpp;
+// physics.md validation case 14). The strength is the largest platen force before the particle
+// first splits in two or more fragments. Outputs in
 // --output-dir (see README.md for the columns):
 //   force_curve.csv  platen forces against time and approach, broken bonded points
 //   fragments.csv    the fragments at the end
@@ -10,6 +11,7 @@
 //   strengths.csv    with --seeds N: one row per seed, and summary.json gets the statistics
 // With --seeds N the detailed files are those of the first seed (--seed).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -50,7 +52,8 @@ std::optional<int> parse(int argc, char** argv, options& o) {
   auto& s = o.spec;
   CLI::App app{
       "Diametral compression of one Bonded Cell Method particle between two flat platens closing at a\n"
-      "constant speed; the strength is the largest platen force before it first splits (README.md).",
+      "constant speed or pushed by a ramping load; the strength is the largest platen force before it\n"
+      "first splits (README.md).",
       "03_crush_one_particle"};
   cli::setup(app);
   app.add_option("--sides", s.sides, "sides of the particle: 5 (pentagon) or 32 (a disk); any N in [3, 1000]")
@@ -80,6 +83,23 @@ std::optional<int> parse(int argc, char** argv, options& o) {
   app.add_option("--speed", s.platen_speed, "approach speed of the platens together (m/s)")
       ->type_name("V")
       ->check(cli::positive);
+  std::string loading = "speed";
+  app.add_option("--loading", loading,
+                 "speed: both platens close at --speed (the BCM papers' test); force: the upper platen is a "
+                 "guided plate pushed by a load ramping by --load-step C_n D per step (README.md)")
+      ->type_name("MODE")
+      ->check(CLI::IsMember({"speed", "force"}));
+  app.add_option("--load-step", s.load_step, "force loading: load increase per step, in units of C_n D")
+      ->type_name("X")
+      ->check(cli::positive);
+  app.add_option("--max-load", s.max_load,
+                 "force loading: load (units of C_n D) that ends a test that never split")
+      ->type_name("X")
+      ->check(cli::positive);
+  app.add_option("--platen-mass-ratio", s.platen_mass_ratio,
+                 "force loading: mass of the upper platen over the particle's")
+      ->type_name("X")
+      ->check(cli::positive);
   app.add_option("--time-step", s.time_step, "time step (s)")->type_name("H")->check(cli::positive);
   app.add_option("--tolerance", s.tolerance, "NLGS tolerance")->type_name("TOL")->check(cli::positive);
   app.add_option("--max-iterations", s.max_iterations, "NLGS sweeps per step at most")
@@ -104,6 +124,8 @@ std::optional<int> parse(int argc, char** argv, options& o) {
                                           : cdbcm::laws::cohesive_envelope::mohr_coulomb;
   s.fragments =
       fragments == "rigid" ? cdbcm::solver::fragment_mode::rigid : cdbcm::solver::fragment_mode::cells;
+  s.loading = loading == "force" ? cdbcm::scenarios::crushing_loading::force
+                                 : cdbcm::scenarios::crushing_loading::speed;
   if (o.output_dir.empty()) bad_option("--output-dir", "must not be empty");
   if (s.d_cell >= s.diameter)
     bad_option("--d-cell", "must be smaller than --diameter (" + cdbcm::detail::format_value(s.diameter) +
@@ -114,8 +136,9 @@ std::optional<int> parse(int argc, char** argv, options& o) {
 struct strength_row {
   std::uint64_t seed = 0;
   std::uint32_t cells = 0, bonds = 0, fragments = 0;
-  double peak_force = 0, strength = 0, approach_at_peak = 0, approach_at_split = -1;
+  double peak_force = 0, strength = 0, approach_at_peak = 0, approach_at_split = -1, load_at_split = -1;
   std::uint64_t steps = 0, unconverged_steps = 0;
+  double seconds = 0;  // wall time of the test
 };
 
 struct statistics {
@@ -174,10 +197,11 @@ void write_details(const std::filesystem::path& dir, const cdbcm::scenarios::cru
   using cdbcm::io::write_file_atomically;
   write_file_atomically(dir / "force_curve.csv", [&](std::ostream& out) {
     out.precision(10);
-    out << "time_s,approach_m,force_N_per_m,force_lower,force_upper,broken_points\n";
+    out << "time_s,approach_m,force_N_per_m,force_lower,force_upper,broken_points,load_N_per_m,locked_cells,"
+           "sweeps\n";
     for (const auto& s : r.curve)
       out << s.time << ',' << s.approach << ',' << s.force << ',' << s.force_lower << ',' << s.force_upper
-          << ',' << s.broken_points << '\n';
+          << ',' << s.broken_points << ',' << s.load << ',' << s.locked_cells << ',' << s.sweeps << '\n';
   });
   write_file_atomically(dir / "fragments.csv", [&](std::ostream& out) {
     out.precision(10);
@@ -220,7 +244,12 @@ std::string spec_json(const cdbcm::scenarios::crushing_spec& s) {
   j += "    \"mu\": " + num(s.mu) + ",\n";
   j += "    \"platen_mu\": " + num(s.platen_mu) + ",\n";
   j += "    \"envelope\": \"" + std::string(envelope_name(s.envelope)) + "\",\n";
-  j += "    \"platen_speed_m_per_s\": " + num(s.platen_speed) + ",\n";
+  const bool by_force = s.loading == cdbcm::scenarios::crushing_loading::force;
+  j += "    \"loading\": \"" + std::string(by_force ? "force" : "speed") + "\",\n";
+  j += "    \"platen_speed_m_per_s\": " + (by_force ? std::string("null") : num(s.platen_speed)) + ",\n";
+  j += "    \"load_step_CnD\": " + (by_force ? num(s.load_step) : std::string("null")) + ",\n";
+  j += "    \"max_load_CnD\": " + (by_force ? num(s.max_load) : std::string("null")) + ",\n";
+  j += "    \"platen_mass_ratio\": " + (by_force ? num(s.platen_mass_ratio) : std::string("null")) + ",\n";
   j += "    \"time_step_s\": " + num(s.time_step) + ",\n";
   j += "    \"tolerance\": " + num(s.tolerance) + ",\n";
   j += "    \"max_iterations\": " + std::to_string(s.max_iterations) + ",\n";
@@ -240,6 +269,8 @@ std::string run_json(const cdbcm::scenarios::crushing_spec& s, const cdbcm::scen
   j += "    \"approach_at_split_m\": " + (r.approach_at_split >= 0 ? num(r.approach_at_split) : "null") +
        ",\n";
   j += "    \"split\": " + std::string(r.approach_at_split >= 0 ? "true" : "false") + ",\n";
+  j += "    \"load_at_split_over_CnD\": " +
+       (r.load_at_split >= 0 ? num(r.load_at_split / (s.c_n * s.diameter)) : std::string("null")) + ",\n";
   j += "    \"cells\": " + std::to_string(r.cells) + ",\n";
   j += "    \"bonds\": " + std::to_string(r.bonds) + ",\n";
   j += "    \"fragments\": " + std::to_string(r.fragments.size()) + ",\n";
@@ -282,7 +313,10 @@ int main(int argc, char** argv) {
                       sample.force);
         bar.update((static_cast<double>(k) + within) / static_cast<double>(o.seeds), status);
       };
+      const auto started = std::chrono::steady_clock::now();
       cdbcm::scenarios::crushing_result r = cdbcm::scenarios::run_crushing(s, on_step);
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       strength_row row;
       row.seed = s.seed;
       row.cells = r.cells;
@@ -292,6 +326,8 @@ int main(int argc, char** argv) {
       row.strength = r.peak_force / (s.c_n * s.diameter);
       row.approach_at_peak = r.approach_at_peak;
       row.approach_at_split = r.approach_at_split;
+      row.load_at_split = r.load_at_split;
+      row.seconds = seconds;
       row.steps = r.steps;
       row.unconverged_steps = r.unconverged_steps;
       total_steps += r.steps;
@@ -316,12 +352,12 @@ int main(int argc, char** argv) {
       cdbcm::io::write_file_atomically(o.output_dir / "strengths.csv", [&](std::ostream& out) {
         out.precision(10);
         out << "seed,cells,peak_force,F_over_CnD,bonds,fragments,approach_at_peak_m,approach_at_split_m,"
-               "steps,"
-               "unconverged_steps\n";
+               "steps,unconverged_steps,load_at_split_N_per_m,seconds\n";
         for (const auto& row : rows)
           out << row.seed << ',' << row.cells << ',' << row.peak_force << ',' << row.strength << ','
               << row.bonds << ',' << row.fragments << ',' << row.approach_at_peak << ','
-              << row.approach_at_split << ',' << row.steps << ',' << row.unconverged_steps << '\n';
+              << row.approach_at_split << ',' << row.steps << ',' << row.unconverged_steps << ','
+              << row.load_at_split << ',' << row.seconds << '\n';
       });
     }
 
@@ -350,11 +386,16 @@ int main(int argc, char** argv) {
     cdbcm::io::write_file_atomically(o.output_dir / "summary.json", j);
 
     const auto& s = o.spec;
+    char loading_text[96];
+    if (s.loading == cdbcm::scenarios::crushing_loading::force)
+      std::snprintf(loading_text, sizeof loading_text, "load +%g C_n D per step", s.load_step);
+    else
+      std::snprintf(loading_text, sizeof loading_text, "%g m/s", s.platen_speed);
     std::printf(
         "%d-gon D = %g m, d_cell = %g m, alpha = %g, C_n = %g Pa, mu = %g, platen mu = %g, %s envelope, "
-        "%g m/s, h = %g s\n",
+        "%s, h = %g s\n",
         s.sides, s.diameter, s.d_cell, s.alpha, s.c_n, s.mu, s.platen_mu, envelope_name(s.envelope),
-        s.platen_speed, s.time_step);
+        loading_text, s.time_step);
     std::printf("seed %llu: %u cells, %u bonds, peak %.6g N/m, F/(C_n D) = %.4f, approach/D at peak %.5f, ",
                 static_cast<unsigned long long>(s.seed), first.cells, first.bonds, first.peak_force,
                 first.peak_force / (s.c_n * s.diameter), first.approach_at_peak / s.diameter);

@@ -102,10 +102,11 @@ struct step_report {
   bool neighbour_list_rebuilt = false;  ///< the Verlet list was rebuilt in this step
   solver::solve_report solve;           ///< sweeps, residuals, convergence
   // Energy budget of the step (J/m), exact for theta = 1/2: the change of kinetic plus potential
-  // energy equals contact_work + wall_work.
+  // energy equals contact_work + wall_work + applied_work.
   double contact_work =
       0;  ///< sum of R.(u+ + u-)/2 over the points: minus the dissipation, <= 0 when dissipative
-  double wall_work = 0;  ///< work of the driven walls, sum of R.(v_wall at x_c)
+  double wall_work = 0;     ///< work of the driven walls, sum of R.(v_wall at x_c)
+  double applied_work = 0;  ///< work of the applied forces (simulation::set_applied_force)
   /// Active points that were already separating at the start of the step (u_n- > 0) and carried
   /// a compressive impulse: the theta scheme may credit them a small O(h) positive work.
   std::uint32_t separating_points = 0;
@@ -152,6 +153,38 @@ class simulation {
   body::body_index add_kinematic_body(const geometry::convex_polygon& shape, const geometry::vec2& velocity,
                                       double omega = 0) {
     return bodies_.add(shape, 1.0, body::motion::kinematic, velocity, omega);
+  }
+  /// Makes the contacts of body b take the walls' law parameters (laws::pair_kind::against_wall:
+  /// for the default laws, the wall friction wall_mu) instead of those between bodies: a dynamic
+  /// body that stands for a machine part, such as a load-controlled platen or a piston. Throws
+  /// input_error naming body.index for an index out of range.
+  void set_wall_material(body::body_index b, bool on = true) {
+    if (b >= bodies_.size())
+      throw input_error("body.index", std::to_string(b) + " is not a body (there are " +
+                                          std::to_string(bodies_.size()) + ")");
+    if (wall_material_.size() <= b) wall_material_.resize(b + 1, 0);
+    wall_material_[b] = on ? 1 : 0;
+  }
+  /// Whether body b's contacts take the walls' law parameters (set_wall_material).
+  bool wall_material(body::body_index b) const { return b < wall_material_.size() && wall_material_[b] != 0; }
+  /// A force (N/m) and a torque (N m/m) on dynamic body b, held from the next step on until set
+  /// again: they enter its free velocity like gravity, v_free = v- + h (g + F / m) and
+  /// omega_free = omega- + h T / I (a load-controlled platen or piston). Their work is
+  /// step_report::applied_work. A bonded cell takes none: its fragment may move as one rigid body
+  /// (solver/rigid_fragments.hpp). Throws input_error naming body.index for a body that is not
+  /// dynamic or is bonded, and body.force for a value that is not finite.
+  void set_applied_force(body::body_index b, const geometry::vec2& force, double torque = 0) {
+    if (b >= bodies_.size() || !bodies_.is_dynamic(b))
+      throw input_error("body.index", std::to_string(b) + " is not a dynamic body");
+    for (const bond_record& bond : bonds_)
+      if (bond.alive && (bond.a == b || bond.b == b))
+        throw input_error("body.index",
+                          std::to_string(b) + " is a bonded cell; a force on it is not supported");
+    require_finite("body.force.x", force.x());
+    require_finite("body.force.y", force.y());
+    require_finite("body.force.torque", torque);
+    if (applied_.size() <= b) applied_.resize(b + 1);
+    applied_[b] = {force.x(), force.y(), torque};
   }
   /// A drum wall; returns its index in drums().
   std::size_t add_drum(const body::drum_wall& drum) {
@@ -382,6 +415,8 @@ class simulation {
     ar.io(bodies_);
     ar.io(drums_);
     ar.io(planes_);
+    ar.io(wall_material_);
+    ar.io(applied_);
     ar.io(velocity_minus_);
     ar.io(q_mid_);
     ar.io(phi_mid_);
@@ -431,6 +466,11 @@ class simulation {
       if (bodies_.is_dynamic(b)) {
         vel[b].vx += h * params_.gravity.x();
         vel[b].vy += h * params_.gravity.y();
+        if (b < applied_.size()) {
+          vel[b].vx += h * vel[b].inv_mass * applied_[b].fx;
+          vel[b].vy += h * vel[b].inv_mass * applied_[b].fy;
+          vel[b].omega += h * vel[b].inv_inertia * applied_[b].torque;
+        }
       }
     }
     // A locked fragment's cells sit where its rigid motion puts them (solver/rigid_fragments.hpp).
@@ -714,9 +754,10 @@ class simulation {
       if (info.source == contact_source::bond)
         states_[a] = bond_points_[info.source_index].state;
       else if constexpr (laws::HasPointStateFactory<law_type>)
-        states_[a] =
-            law_.make_point_state(info.source == contact_source::body_body ? laws::pair_kind::between_bodies
-                                                                           : laws::pair_kind::against_wall);
+        states_[a] = law_.make_point_state(info.source == contact_source::body_body && !wall_material(c.i) &&
+                                                   !wall_material(c.j)
+                                               ? laws::pair_kind::between_bodies
+                                               : laws::pair_kind::against_wall);
       else
         states_[a] = point_state{};
       const geometry::vec2 n(c.nx, c.ny), t(-c.ny, c.nx);
@@ -790,6 +831,15 @@ class simulation {
       report.wall_work += c.r_t * c.wall_t + c.r_n * c.wall_n;
       if (u_minus.n > 0 && c.r_n > 0) ++report.separating_points;
     }
+    // The applied forces over the step's displacement h (v- + v+) / 2 (exact for theta = 1/2).
+    const double h = params_.time_step;
+    for (body::body_index b = 0; b < applied_.size(); ++b) {
+      const auto& f = applied_[b];
+      const auto& vm = velocity_minus_[b];
+      report.applied_work +=
+          0.5 * h *
+          (f.fx * (vm.vx + vel[b].vx) + f.fy * (vm.vy + vel[b].vy) + f.torque * (vm.omega + vel[b].omega));
+    }
   }
 
   void remember_impulses() {
@@ -811,6 +861,11 @@ class simulation {
   body::body_store bodies_;
   std::vector<body::drum_wall> drums_;
   std::vector<body::plane_wall> planes_;
+  std::vector<std::uint8_t> wall_material_;  // per body, 1 where set_wall_material made it a machine part
+  struct applied_load {
+    double fx = 0, fy = 0, torque = 0;  // N/m, N/m, N m/m
+  };
+  std::vector<applied_load> applied_;  // per body, set_applied_force
   double time_ = 0;
   std::uint64_t step_ = 0;
 

@@ -95,3 +95,37 @@ TEST_CASE("rigid fragments crush at the peak force of the cell-level solve") {
     CHECK(b.peak_force == doctest::Approx(a.peak_force).epsilon(0.02));
   }
 }
+
+TEST_CASE(
+    "under a ramped load the platens carry the load until the particle splits, at a strength that scales "
+    "with C_n") {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    CAPTURE(seed);
+    crushing_spec s;
+    s.seed = seed;
+    s.loading = scenarios::crushing_loading::force;
+    crushing_spec twice = s;
+    twice.c_n = 2 * s.c_n;
+    const auto a = run_crushing(s), b = run_crushing(twice);
+    REQUIRE(a.approach_at_split > 0);
+    REQUIRE(b.approach_at_split > 0);
+    // Quasi-static until the particle yields: the guided platen rests on it, so each platen's
+    // force is the applied load (the solver's tolerance, 1e-6, bounds the difference), up to half
+    // the peak.
+    int checked = 0;
+    for (const auto& sample : a.curve) {
+      if (sample.load > 0.5 * a.peak_force) break;
+      CHECK(sample.force_upper == doctest::Approx(sample.load).epsilon(1e-4));
+      CHECK(sample.force_lower == doctest::Approx(sample.load).epsilon(1e-4));
+      ++checked;
+    }
+    CHECK(checked > 50);
+    CHECK(strength(a, s) > 1.0);
+    CHECK(strength(a, s) < 20.0);
+    // The load fails the particle: the peak is the load within two load steps (the platen's inertia
+    // at the failing step).
+    CHECK(a.load_at_split >= a.peak_force - 2 * s.load_step * s.c_n * s.diameter);
+    // The load grows in units of C_n D, so twice C_n gives the same steps at twice the forces.
+    CHECK(b.peak_force / a.peak_force == doctest::Approx(2.0).epsilon(0.02));
+  }
+}

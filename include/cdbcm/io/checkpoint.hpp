@@ -45,7 +45,9 @@ static_assert(std::endian::native == std::endian::little, "checkpoints are littl
 
 inline constexpr char checkpoint_magic[8] = {'C', 'D', 'B', 'C', 'M', 'C', 'K', '1'};
 /// 2: the solver method and its subspace interval joined the simulation's parameter tag.
-inline constexpr std::uint32_t checkpoint_format_version = 2;
+/// 3: the bodies made of wall material and the applied forces (simulation::set_wall_material,
+///    set_applied_force) follow the plane walls.
+inline constexpr std::uint32_t checkpoint_format_version = 3;
 inline constexpr std::size_t checkpoint_header_size = 32;
 
 /// FNV-1a 64 of `bytes`, continuing from `h`.
