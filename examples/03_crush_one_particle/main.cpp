@@ -112,6 +112,13 @@ std::optional<int> parse(int argc, char** argv, options& o) {
          "its bonds checked exactly (docs/theory.md)")
       ->type_name("MODE")
       ->check(CLI::IsMember({"cells", "rigid"}));
+  std::string release = "region";
+  app.add_option(
+         "--release", release,
+         "with --fragments rigid, where a check fails: region (the cells around the failing points leave "
+         "the fragment, the rest stays rigid) or fragment (the whole fragment unlocks)")
+      ->type_name("MODE")
+      ->check(CLI::IsMember({"region", "fragment"}));
   cli::add_seed(app, s.seed)->description("tessellation seed (the first one with --seeds)");
   app.add_option("--seeds", o.seeds, "run seeds S .. S+N-1 and write strengths.csv")
       ->type_name("N")
@@ -124,6 +131,7 @@ std::optional<int> parse(int argc, char** argv, options& o) {
                                           : cdbcm::laws::cohesive_envelope::mohr_coulomb;
   s.fragments =
       fragments == "rigid" ? cdbcm::solver::fragment_mode::rigid : cdbcm::solver::fragment_mode::cells;
+  s.release_region = release == "region";
   s.loading = loading == "force" ? cdbcm::scenarios::crushing_loading::force
                                  : cdbcm::scenarios::crushing_loading::speed;
   if (o.output_dir.empty()) bad_option("--output-dir", "must not be empty");

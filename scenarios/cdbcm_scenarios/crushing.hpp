@@ -70,6 +70,10 @@ struct crushing_spec {
   std::uint64_t seed = 1;  ///< tessellation seed (and the sweep order's)
   /// Cells swept one by one (the reference) or intact fragments as rigid bodies.
   solver::fragment_mode fragments = solver::fragment_mode::cells;
+  /// With rigid fragments: release only the cells around a failing check's flowing points
+  /// (solver::fragment_parameters::release_region) instead of unlocking the whole particle. Under
+  /// a point load the cells at the platens yield long before the particle fails.
+  bool release_region = true;
 };
 
 struct crushing_sample {
@@ -147,6 +151,7 @@ run_crushing_with(const crushing_spec& spec, const typename Config::contact_law&
   p.solver.tolerance = spec.tolerance;
   p.solver.max_iterations = spec.max_iterations;
   p.fragments.mode = spec.fragments;
+  p.fragments.release_region = spec.release_region;
   simulation<Config> sim(p, law);
 
   // A flat side down: the vertex opposite sits on top for odd n.

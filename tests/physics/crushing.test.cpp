@@ -129,3 +129,32 @@ TEST_CASE(
     CHECK(b.peak_force / a.peak_force == doctest::Approx(2.0).epsilon(0.02));
   }
 }
+
+TEST_CASE("under a ramped load rigid fragments reach the cell-level strength, with only a region released") {
+  // The cells at the platens yield long before the particle fails; releasing them (and one ring of
+  // neighbours) keeps the rest rigid, and every locked part is still checked exactly, so the load
+  // that splits the particle is the cell-level one to within a load step or two (where the
+  // indeterminate internal impulses differ).
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    CAPTURE(seed);
+    crushing_spec s;
+    s.seed = seed;
+    s.loading = scenarios::crushing_loading::force;
+    crushing_spec region = s, whole = s;
+    region.fragments = whole.fragments = solver::fragment_mode::rigid;
+    whole.release_region = false;
+    const auto a = run_crushing(s), b = run_crushing(region), c = run_crushing(whole);
+    REQUIRE(a.approach_at_split > 0);
+    REQUIRE(b.approach_at_split > 0);
+    REQUIRE(c.approach_at_split > 0);
+    const double step = s.load_step * s.c_n * s.diameter;
+    CHECK(std::abs(b.peak_force - a.peak_force) <= 3 * step);
+    CHECK(std::abs(c.peak_force - a.peak_force) <= 3 * step);
+    // Some step before the split had part of the particle locked and part of it released.
+    bool partly = false;
+    for (const auto& sample : b.curve)
+      if (sample.broken_points == 0 && sample.locked_cells > 0 && sample.locked_cells < b.cells)
+        partly = true;
+    CHECK(partly);
+  }
+}

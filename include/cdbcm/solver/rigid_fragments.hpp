@@ -76,10 +76,20 @@ struct fragment_parameters {
   /// solved as the side's two extreme points and spread back with the same force and moment
   /// (solver/side_merge.hpp).
   bool merge_sides = true;
+  /// Where a locked fragment fails its check with points that must flow, whether only the cells of
+  /// those points and `release_rings` rings of their glued neighbours are released from it (swept
+  /// as cells from the next step on, each rejoining once its bonded points have stuck for
+  /// relock_steps steps) and the rest locks again at once; otherwise (false) the whole fragment
+  /// stays unlocked until it relocks. The rest's checks stay exact, so this moves only the
+  /// indeterminate part of the impulses (docs/theory.md, "Rigid fragments").
+  bool release_region = false;
+  /// Rings of glued neighbours released with the cells of a failing check's flowing points (>= 0).
+  int release_rings = 1;
 
   /// Throws input_error naming the field of a value out of range.
   void validate() const {
     require_in_range("fragments.relock_steps", relock_steps, 1, 1e9);
+    require_in_range("fragments.release_rings", release_rings, 0, 1e6);
     require_positive("fragments.check_tolerance", check_tolerance);
     require_in_range("fragments.check_max_iterations", check_max_iterations, 1, 1e9);
   }
@@ -87,14 +97,16 @@ struct fragment_parameters {
 
 /// What the rigid-fragment solve did in one step.
 struct fragment_report {
-  std::uint32_t locked = 0;          ///< fragments locked when the step ended
-  std::uint32_t locked_cells = 0;    ///< cells in them
-  std::uint32_t checks = 0;          ///< minimum-norm checks of locked fragments
-  std::uint32_t exact_checks = 0;    ///< fragments that needed the feasibility solve
-  std::uint32_t exact_sweeps = 0;    ///< sweeps of those solves
-  std::uint32_t unlocks = 0;         ///< fragments unlocked in this step
-  std::uint32_t relocks = 0;         ///< fragments locked at the start of this step
-  std::uint32_t resolves = 0;        ///< global solves after the first (because of unlocks)
+  std::uint32_t locked = 0;        ///< fragments locked when the step ended
+  std::uint32_t locked_cells = 0;  ///< cells in them
+  std::uint32_t checks = 0;        ///< minimum-norm checks of locked fragments
+  std::uint32_t exact_checks = 0;  ///< fragments that needed the feasibility solve
+  std::uint32_t exact_sweeps = 0;  ///< sweeps of those solves
+  std::uint32_t unlocks = 0;       ///< fragments unlocked in this step
+  std::uint32_t relocks = 0;       ///< fragments locked at the start of this step
+  std::uint32_t resolves = 0;      ///< global solves after the first (because of unlocks)
+  std::uint32_t released_cells =
+      0;  ///< cells released from their fragments (release_region) when the step ended
   std::uint32_t reduced_points = 0;  ///< points in the last reduced sweep (0 when nothing was locked)
   std::uint32_t merged_sides = 0;    ///< straight sides solved as their two ends in the last reduced sweep
   std::uint32_t merged_points = 0;   ///< interior points those sides took out of it
@@ -173,6 +185,7 @@ class rigid_fragments {
   template <class Glue>
   std::uint32_t begin_step(body::body_store& bodies, std::span<const glued_bond> bonds, const Glue& glue) {
     if (!enabled()) return 0;
+    if (params_.release_region) update_releases(bodies, bonds);
     if (dirty_ || group_of_.size() != bodies.size()) regroup(bodies, bonds);
     dirty_ = false;
     for (group& g : groups_) {
@@ -292,6 +305,8 @@ class rigid_fragments {
         ++report.locked;
         report.locked_cells += static_cast<std::uint32_t>(g.cells.size());
       }
+    report.released_cells =
+        static_cast<std::uint32_t>(std::count(released_.begin(), released_.end(), std::uint8_t{1}));
     return total;
   }
 
@@ -299,6 +314,8 @@ class rigid_fragments {
   /// the rigid velocities; the unlocked fragments count their sticking steps.
   void end_step(body::body_store& bodies, double theta_h) {
     if (!enabled()) return;
+    for (std::size_t b = 0; b < released_.size(); ++b)
+      if (released_[b] != 0) released_streak_[b] = released_stuck_[b] != 0 ? released_streak_[b] + 1 : 0;
     auto vel = bodies.velocities();
     for (group& g : groups_) {
       if (!g.locked) {
@@ -329,14 +346,18 @@ class rigid_fragments {
     ar.io(group_of_);
     ar.io(local_of_);
     ar.io(groups_);
+    ar.io(released_);
+    ar.io(released_streak_);
+    ar.io(to_release_);
   }
 
  private:
   // What one fragment's check found (tallied into the report in fragment order after the checks).
   struct check_outcome {
-    bool exact = false;              // the minimum-norm test failed: the feasibility solve ran
-    bool unlocked = false;           // that solve failed too
-    std::uint32_t exact_sweeps = 0;  // its sweeps
+    bool exact = false;                           // the minimum-norm test failed: the feasibility solve ran
+    bool unlocked = false;                        // that solve failed too
+    std::uint32_t exact_sweeps = 0;               // its sweeps
+    std::vector<body::body_index> flowing_cells;  // release_region: the cells of its flowing points
   };
   // One thread's work arrays for the checks.
   struct check_workspace {
@@ -398,7 +419,9 @@ class rigid_fragments {
     const bool first = !built_;
     built_ = true;
     sets_.reset(n);
-    for (const glued_bond& b : bonds) sets_.unite(b.a, b.b);
+    const auto joins = [&](const glued_bond& b) { return !is_released(b.a) && !is_released(b.b); };
+    for (const glued_bond& b : bonds)
+      if (joins(b)) sets_.unite(b.a, b.b);
     std::vector<std::int32_t> root_group(n, -1);
     std::vector<group> fresh;
     std::vector<std::int32_t> group_of(n, -1);
@@ -416,6 +439,7 @@ class rigid_fragments {
       fresh[static_cast<std::size_t>(root_group[r])].cells.push_back(c);
     }
     for (const glued_bond& b : bonds) {
+      if (!joins(b)) continue;
       const std::int32_t g = group_of[b.a];
       fresh[static_cast<std::size_t>(g)].points.push_back(b.first_point);
       fresh[static_cast<std::size_t>(g)].points.push_back(b.first_point + 1);
@@ -428,7 +452,8 @@ class rigid_fragments {
           groups_[static_cast<std::size_t>(old)].points == g.points) {
         g = std::move(groups_[static_cast<std::size_t>(old)]);
       } else {
-        g.streak = first ? params_.relock_steps : 0;
+        // A part left by released cells locks again at once (its checks decide each step).
+        g.streak = first || params_.release_region ? params_.relock_steps : 0;
       }
     }
     groups_ = std::move(fresh);
@@ -795,6 +820,13 @@ class rigid_fragments {
         continue;
       unlock(g);
       out.unlocked = true;
+      out.flowing_cells.clear();
+      if (params_.release_region)
+        for (const std::uint32_t a : w.local_active)
+          if (is_flowing(s.status[a])) {
+            out.flowing_cells.push_back(s.rows[a].i);
+            out.flowing_cells.push_back(s.rows[a].j);
+          }
     }
     bool unlocked = false;
     for (const check_outcome& out : outcome_) {
@@ -803,6 +835,7 @@ class rigid_fragments {
       report.exact_sweeps += out.exact_sweeps;
       report.unlocks += out.unlocked ? 1 : 0;
       unlocked = unlocked || out.unlocked;
+      to_release_.insert(to_release_.end(), out.flowing_cells.begin(), out.flowing_cells.end());
     }
     // The points of an unlocked fragment and its contacts restart from the step's warm start (the
     // previous step's impulses), as the cell-level solve does: the reduced solve's impulses were
@@ -939,10 +972,56 @@ class rigid_fragments {
     return stuck;
   }
 
+  bool is_released(body::body_index b) const { return b < released_.size() && released_[b] != 0; }
+
+  // release_region, at the start of a step: the cells of the last checks' flowing points and
+  // release_rings rings of their glued neighbours leave their fragments; a released cell whose
+  // bonded points have all stuck for relock_steps steps (or that has no intact bond left) rejoins.
+  void update_releases(const body::body_store& bodies, std::span<const glued_bond> bonds) {
+    const std::size_t n = bodies.size();
+    if (released_.size() != n) {
+      released_.resize(n, 0);
+      released_streak_.resize(n, 0);
+      released_stuck_.resize(n, 1);
+    }
+    std::vector<std::uint8_t> glued(n, 0);
+    for (const glued_bond& b : bonds) glued[b.a] = glued[b.b] = 1;
+    for (std::size_t b = 0; b < n; ++b)
+      if (released_[b] != 0 && (released_streak_[b] >= params_.relock_steps || glued[b] == 0)) {
+        released_[b] = 0;
+        released_streak_[b] = 0;
+        dirty_ = true;
+      }
+    if (to_release_.empty()) return;
+    std::vector<std::uint8_t> ring(n, 0);
+    for (const body::body_index c : to_release_)
+      if (c < n) ring[c] = 1;
+    to_release_.clear();
+    for (int k = 0; k < params_.release_rings; ++k) {
+      std::vector<std::uint8_t> next = ring;
+      for (const glued_bond& b : bonds)
+        if (ring[b.a] != 0 || ring[b.b] != 0) next[b.a] = next[b.b] = 1;
+      ring.swap(next);
+    }
+    for (std::size_t b = 0; b < n; ++b)
+      if (ring[b] != 0 && glued[b] != 0 && released_[b] == 0) {
+        released_[b] = 1;
+        released_streak_[b] = 0;
+        dirty_ = true;
+      }
+  }
+
   // After the solve: whether every internal point of each unlocked fragment is an intact bonded
   // point that sticks (what relocking counts).
   template <class State>
   void note_statuses(const fragment_step<State>& s) {
+    released_stuck_.assign(released_.size(), 1);
+    for (const std::uint32_t a : s.active) {
+      if (s.row_glue[a] == no_glue || s.status[a] == laws::contact_status::stick) continue;
+      const contact_row& c = s.rows[a];
+      if (is_released(c.i)) released_stuck_[c.i] = 0;
+      if (is_released(c.j)) released_stuck_[c.j] = 0;
+    }
     for (const std::uint32_t a : s.active) {
       const std::int32_t g = internal_of_.empty() ? -1 : internal_of_[a];
       if (g < 0) continue;
@@ -961,6 +1040,12 @@ class rigid_fragments {
   std::vector<std::int32_t> group_of_;   // per body
   std::vector<std::uint32_t> local_of_;  // per body: its index in its fragment
   bcm::disjoint_sets sets_;
+  // release_region: per body, released from its fragment; the steps its bonded points have stuck
+  // since; whether they all stuck in this step. And the cells the last checks asked to release.
+  std::vector<std::uint8_t> released_;
+  std::vector<int> released_streak_;
+  std::vector<std::uint8_t> released_stuck_;
+  std::vector<body::body_index> to_release_;
   // Per-step work arrays.
   std::vector<std::int32_t> internal_of_;  // per row: the fragment it is internal to, or -1
   std::vector<std::uint32_t> internal_start_, internal_rows_, fill_;  // per fragment, its internal rows
