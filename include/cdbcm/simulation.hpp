@@ -401,7 +401,8 @@ class simulation {
                             static_cast<double>(sp.max_iterations),
                             static_cast<double>(sp.min_iterations) + 1e-3 * sp.check_every,
                             sp.relaxation,
-                            static_cast<double>(params_.fragments.mode) + 0.5 * params_.fragments.merge_sides,
+                            static_cast<double>(params_.fragments.mode) +
+                                0.5 * params_.fragments.merge_sides + 0.25 * params_.fragments.release_region,
                             params_.fragments.relock_steps + 1e-6 * params_.fragments.check_max_iterations,
                             method};
     if constexpr (Archive::loading)

@@ -265,8 +265,8 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 41);
-  CHECK(keys.size() == 41);
+  CHECK(count == 42);
+  CHECK(keys.size() == 42);
   CHECK(keys.count("numerics.sweep") == 1);
   CHECK(keys.count("material.drift_correction") == 1);
   CHECK(keys.count("material.drift_stage") == 1);

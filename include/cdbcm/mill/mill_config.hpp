@@ -133,6 +133,10 @@ struct numerics_config {
   /// With rigid fragments: 1 solves the points of one straight side between a locked fragment and
   /// another rigid body as the side's two extreme points (solver/side_merge.hpp), 0 sweeps them all.
   int merge_sides = 1;
+  /// With rigid fragments: 1 releases only the cells around a failing check's flowing points (and
+  /// one ring of neighbours) from their fragment, the rest locking again at once; 0 unlocks the
+  /// whole fragment (solver::fragment_parameters::release_region).
+  int release_region = 0;
   /// 1 holds open points with no impulse that are not closing out of a serial sweep and checks them
   /// at every checked sweep instead (solver/open_parking.hpp; exact); 0 sweeps every point.
   int park_open = 1;
@@ -226,6 +230,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "verlet_skin", c.numerics.verlet_skin);
   visit("numerics", "fragments", c.numerics.fragments);
   visit("numerics", "merge_sides", c.numerics.merge_sides);
+  visit("numerics", "release_region", c.numerics.release_region);
   visit("numerics", "park_open", c.numerics.park_open);
   visit("numerics", "solver", c.numerics.solver);
   visit("numerics", "sweep", c.numerics.sweep);
@@ -441,6 +446,7 @@ inline void mill_config::validate() const {
   detail::check_int("numerics.sweep_block", numerics.sweep_block, 1, 1000000000);
   detail::check_int("numerics.sweep_parts", numerics.sweep_parts, 1, 4096);
   detail::check_int("numerics.merge_sides", numerics.merge_sides, 0, 1);
+  detail::check_int("numerics.release_region", numerics.release_region, 0, 1);
   detail::check_int("numerics.park_open", numerics.park_open, 0, 1);
   detail::check_int("numerics.sweep_threads", numerics.sweep_threads, 0, 4096);
   if (sweep_kind == solver::sweep::sweep_kind::partitioned && numerics.solver == "anderson")
