@@ -202,12 +202,18 @@ class simulation {
   /// Glues bodies a and b along their shared side with end points p and q (world coordinates at the
   /// current configuration): one interface of length |q - p| with a bonded point at each end
   /// (available when the contact law models laws::BondingLaw). While the bond lives, the pair is
-  /// left out of the generic contact detection. Returns the bond index.
+  /// left out of the generic contact detection. Returns the bond index. Throws input_error naming
+  /// bond.bodies for a body that carries an applied force (set_applied_force).
   std::uint32_t add_bond(body::body_index a, body::body_index b, const geometry::vec2& p,
                          const geometry::vec2& q) requires laws::BondingLaw<law_type> {
     if (a >= bodies_.size() || b >= bodies_.size() || a == b)
       throw input_error("bond.bodies", "needs two different existing bodies, got " + std::to_string(a) +
                                            " and " + std::to_string(b));
+    for (const body::body_index x : {a, b})
+      if (x < applied_.size() && (applied_[x].fx != 0 || applied_[x].fy != 0 || applied_[x].torque != 0))
+        throw input_error("bond.bodies", std::to_string(x) +
+                                             " carries an applied force (set_applied_force); a bonded cell "
+                                             "takes none");
     require_finite("bond.p.x", p.x());
     require_finite("bond.p.y", p.y());
     require_finite("bond.q.x", q.x());

@@ -104,7 +104,6 @@ struct crushing_result {
   std::vector<body::body_index> cell_fragment;  ///< fragment representative of each cell
   std::uint64_t steps = 0;
   std::uint64_t unconverged_steps = 0;
-  std::uint64_t unlocks = 0;  ///< rigid fragments unlocked (fragments = rigid)
 };
 
 struct crushing_config : default_config {
@@ -212,7 +211,6 @@ run_crushing_with(const crushing_spec& spec, const typename Config::contact_law&
     s.load = load;
     s.locked_cells = r.fragments.locked_cells;
     s.sweeps = r.solve.iterations;
-    out.unlocks += r.fragments.unlocks;
     s.approach = by_force ? y_high - (sim.bodies().position(platen).y() - 0.5 * platen_thickness)
                           : spec.platen_speed * sim.time();
     if (r.broken_points > 0 && set.update(sim) && out.approach_at_split < 0) {

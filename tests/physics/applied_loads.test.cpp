@@ -64,17 +64,17 @@ TEST_SUITE("physics/applied_loads") {
                               sim.bodies().mass(plank) * sim.bodies().velocity(plank).y();
       CHECK(vertical == doctest::Approx(-press * t).epsilon(1e-9));
       struct slid {
-        double block_vx, plank_vx, decel;
+        double block_vx, plank_vx, friction_loss;  // m/s; friction_loss = mu N t / m
       };
       return slid{sim.bodies().velocity(block).x(), sim.bodies().velocity(plank).x(),
-                  0.5 * press / sim.bodies().mass(block)};
+                  0.5 * press * t / sim.bodies().mass(block)};
     };
     const auto free = run(true);
     CHECK(free.block_vx == doctest::Approx(0.2).epsilon(1e-9));
     CHECK(std::abs(free.plank_vx) < 1e-12);
     const auto rubbing = run(false);
     // Sliding friction mu N decelerates the block (the plank, 1e5 times heavier per area, barely moves).
-    CHECK(rubbing.block_vx == doctest::Approx(0.2 - rubbing.decel * 500 * 1e-4).epsilon(0.02));
+    CHECK(rubbing.block_vx == doctest::Approx(0.2 - rubbing.friction_loss).epsilon(0.02));
   }
 
   TEST_CASE("a force on a bonded cell, a ground body or a value that is not finite is refused by name") {
@@ -101,5 +101,9 @@ TEST_SUITE("physics/applied_loads") {
     CHECK(message([&] { glued.set_applied_force(upper, {0, -1}); }).find("bonded cell") != std::string::npos);
     const auto loose = glued.add_body(testing::rectangle(0.01, 0.01, {0.05, 0.005}), 1000);
     CHECK_NOTHROW(glued.set_applied_force(loose, {0, -1}));
+    // And the other way round: a body that carries a force is not glued.
+    CHECK(message([&] {
+            glued.add_bond(loose, upper, {0.045, 0.005}, {0.045, 0.0});
+          }).find("bond.bodies") != std::string::npos);
   }
 }

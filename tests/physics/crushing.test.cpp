@@ -16,6 +16,19 @@ namespace {
 double strength(const scenarios::crushing_result& r, const crushing_spec& s) {
   return r.peak_force / (s.c_n * s.diameter);
 }
+
+// The test as specified and with C_n doubled; both must split.
+struct c_n_pair {
+  scenarios::crushing_result once, twice;
+};
+c_n_pair crush_at_c_n_and_twice(const crushing_spec& s) {
+  crushing_spec doubled = s;
+  doubled.c_n = 2 * s.c_n;
+  c_n_pair r{run_crushing(s), run_crushing(doubled)};
+  REQUIRE(r.once.approach_at_split > 0);
+  REQUIRE(r.twice.approach_at_split > 0);
+  return r;
+}
 }  // namespace
 
 TEST_CASE("doubling C_n doubles the crushing strength of the same tessellation") {
@@ -27,11 +40,7 @@ TEST_CASE("doubling C_n doubles the crushing strength of the same tessellation")
       crushing_spec s;
       s.sides = sides;
       s.seed = seed;
-      crushing_spec twice = s;
-      twice.c_n = 2 * s.c_n;
-      const auto a = run_crushing(s), b = run_crushing(twice);
-      REQUIRE(a.approach_at_split > 0);
-      REQUIRE(b.approach_at_split > 0);
+      const auto [a, b] = crush_at_c_n_and_twice(s);
       // A real strength: well above the weakest single interface, well below frictional jamming.
       CHECK(strength(a, s) > 1.0);
       CHECK(strength(a, s) < 20.0);
@@ -104,11 +113,7 @@ TEST_CASE(
     crushing_spec s;
     s.seed = seed;
     s.loading = scenarios::crushing_loading::force;
-    crushing_spec twice = s;
-    twice.c_n = 2 * s.c_n;
-    const auto a = run_crushing(s), b = run_crushing(twice);
-    REQUIRE(a.approach_at_split > 0);
-    REQUIRE(b.approach_at_split > 0);
+    const auto [a, b] = crush_at_c_n_and_twice(s);
     // Quasi-static until the particle yields: the guided platen rests on it, so each platen's
     // force is the applied load (the solver's tolerance, 1e-6, bounds the difference), up to half
     // the peak.

@@ -984,6 +984,10 @@ class rigid_fragments {
       released_streak_.resize(n, 0);
       released_stuck_.resize(n, 1);
     }
+    // Nothing to release and nobody to rejoin: the common step allocates nothing.
+    if (to_release_.empty() &&
+        std::find(released_.begin(), released_.end(), std::uint8_t{1}) == released_.end())
+      return;
     std::vector<std::uint8_t> glued(n, 0);
     for (const glued_bond& b : bonds) glued[b.a] = glued[b.b] = 1;
     for (std::size_t b = 0; b < n; ++b)
