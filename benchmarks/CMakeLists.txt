@@ -45,6 +45,6 @@ endif()
 # first (after the fixtures' setups), so that it runs beside the other tests, not after them.
 if(CDBCM_BUILD_TESTS)
   add_test(NAME benchmarks/smoke_run
-           COMMAND cdbcm_bench --benchmark_min_time=0.001 "--benchmark_filter=-parallel_sweep|scaling/7000|compare_cells")
+           COMMAND cdbcm_bench --benchmark_min_time=0.001 "--benchmark_filter=-parallel_sweep|scaling/7000|prefetch/7000|compare_cells")
   set_tests_properties(benchmarks/smoke_run PROPERTIES LABELS benchmarks COST 1000 TIMEOUT 900)
 endif()

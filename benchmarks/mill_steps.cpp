@@ -8,7 +8,9 @@
 // D_CELL (m) overrides material.d_cell, e.g. 0.002 for one cell per pentagon (no bonds).
 // GROUP.KEY=VALUE sets any numeric or string field of the mill config (docs/mill.md), e.g.
 // balls.density=2500 or numerics.solver=subspace; solver.subspace_interval=N sets the sweeps
-// between two subspace solves, solver.anderson_depth=N the sweeps Anderson mixing combines. The last line
+// between two subspace solves, solver.anderson_depth=N the sweeps Anderson mixing combines,
+// solver.prefetch_above_bytes=N the rows' size above which the sweep loop prefetches (0: always;
+// speed only, the same bits). The last line
 // adds the distribution of sweeps per step (median, 90th and 99th percentiles, largest).
 //
 // Sweep orders compared on the same states: compare.sweeps=ORDER,ORDER,... (names of
@@ -34,6 +36,7 @@
 // this command's).
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -174,6 +177,7 @@ int main(int argc, char** argv) {
     const long steps = std::atol(argv[3]);
     if (steps <= 0) throw input_error("STEPS", std::string("must be a positive integer, got ") + argv[3]);
     int subspace_interval = 0, anderson_depth = 0, sticking_steps = 0;
+    long long prefetch_above_bytes = -1;  // -1: the default
     std::string save_path, load_path;
     std::vector<std::string> compared;  // compare.sweeps, then "merge_sides=N" for compare.merge_sides
     for (int k = 4; k < argc; ++k) {
@@ -189,6 +193,10 @@ int main(int argc, char** argv) {
         subspace_interval = std::stoi(arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "solver.anderson_depth") {
         anderson_depth = std::stoi(arg.substr(eq + 1));
+      } else if (arg.substr(0, eq) == "solver.prefetch_above_bytes") {
+        prefetch_above_bytes = std::stoll(arg.substr(eq + 1));
+        if (prefetch_above_bytes < 0)
+          throw input_error("solver.prefetch_above_bytes", "must be at least 0, got " + arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "diagnose.sticking") {
         sticking_steps = std::stoi(arg.substr(eq + 1));
         if (sticking_steps < 1)
@@ -218,6 +226,15 @@ int main(int argc, char** argv) {
     auto& sim = sample.sim;
     if (!load_path.empty()) {
       io::checkpoint_reader in(load_path, fingerprint);
+      // The solver settings are stored as their bytes, after their size: a file of another layout
+      // is refused here rather than misread.
+      std::uint64_t saved_size = 0;
+      in.io(saved_size);
+      if (saved_size != sizeof(solver::solver_parameters))
+        throw input_error("state.load", load_path + " holds solver settings of " +
+                                            std::to_string(saved_size) + " bytes, this build's are " +
+                                            std::to_string(sizeof(solver::solver_parameters)) +
+                                            ": save the state again with this build");
       solver::solver_parameters saved;
       in.io(saved);
       const solver::solver_parameters wanted = sim.parameters().solver;
@@ -230,10 +247,11 @@ int main(int argc, char** argv) {
       std::printf("started from %s at t = %.4f s (step %llu)\n", load_path.c_str(), sim.time(),
                   static_cast<unsigned long long>(sim.step_count()));
     }
-    if (subspace_interval > 0 || anderson_depth > 0) {
+    if (subspace_interval > 0 || anderson_depth > 0 || prefetch_above_bytes >= 0) {
       solver::solver_parameters sp = sim.parameters().solver;
       if (subspace_interval > 0) sp.subspace_interval = subspace_interval;
       if (anderson_depth > 0) sp.anderson_depth = anderson_depth;
+      if (prefetch_above_bytes >= 0) sp.prefetch_above_bytes = static_cast<std::size_t>(prefetch_above_bytes);
       sim.set_solver_parameters(sp);
     }
     // Per compared order: sweeps per step, steps at the cap, solve time.
@@ -335,6 +353,7 @@ int main(int argc, char** argv) {
         resolves, checks > 0 ? 1e6 * check / static_cast<double>(checks) : 0.0, sim.breakage_events().size());
     if (!save_path.empty()) {
       io::checkpoint_writer out(fingerprint);
+      out.io(std::uint64_t{sizeof(solver::solver_parameters)});
       out.io(sim.parameters().solver);
       out.io(sim);
       out.io(sample.particles);

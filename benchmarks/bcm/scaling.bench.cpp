@@ -30,8 +30,10 @@
 #include <cmath>
 #include <cstdint>
 #include <ctime>
+#include <limits>
 #include <map>
 #include <memory>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -249,6 +251,45 @@ void BM_bcm_scaling(benchmark::State& state) {
 }
 BENCHMARK(BM_bcm_scaling)
     ->ArgsProduct({{70, 700, 7000}, {0, 1, 2, 3, 4, 5, 6}})
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// BM_sweep_prefetch/<N>/<order>/<prefetch>: the scaling scenes of BM_bcm_scaling (orders 0
+// shuffled, 2 forward, 6 shuffled with rigid fragments; the same cached scenes) with the sweep
+// loop's prefetching off (0: solver_parameters::prefetch_above_bytes at its maximum), automatic (1:
+// the default, on above 2 MiB of rows) or always on (2), so that the three are measured side by side
+// in one process on the same scene, interleaved (`--benchmark_enable_random_interleaving=true
+// --benchmark_repetitions=R`). The prefetch changes no result: the scenes at rest run the same
+// steps in every variant.
+template <class Config>
+void measure_prefetch(benchmark::State& state, scene<Config>& s, std::int64_t prefetch) {
+  auto solver = s.sim.parameters().solver;
+  solver.prefetch_above_bytes =
+      prefetch == 0 ? std::numeric_limits<std::size_t>::max() : (prefetch == 1 ? std::size_t{1} << 21 : 0);
+  s.sim.set_solver_parameters(solver);
+  measure(state, s);
+  state.counters["prefetch"] = static_cast<double>(prefetch);
+}
+
+void BM_sweep_prefetch(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto order = state.range(1);
+  const auto prefetch = state.range(2);
+  if (order == 0)
+    measure_prefetch(state, cached<shuffled_config>(n, {}), prefetch);
+  else if (order == 2)
+    measure_prefetch(state, cached<forward_config>(n, {}), prefetch);
+  else
+    measure_prefetch(state, cached<rigid_config>(n, {}), prefetch);
+  static const char* const names[] = {"off", "automatic", "always"};
+  state.SetLabel(std::string(order == 0   ? "shuffled"
+                             : order == 2 ? "forward"
+                                          : "shuffled, rigid fragments") +
+                 ", prefetch " + names[prefetch] + ", 1 thread, 50 sweeps");
+}
+BENCHMARK(BM_sweep_prefetch)
+    ->ArgsProduct({{70, 700, 7000}, {0, 2, 6}, {0, 1, 2}})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

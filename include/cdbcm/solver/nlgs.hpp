@@ -53,6 +53,28 @@ namespace detail {
 #define CDBCM_SWEEP_LOOP
 #endif
 
+#if defined(__GNUC__) || defined(__clang__)
+#define CDBCM_PREFETCH(address) __builtin_prefetch(address)
+#else
+#define CDBCM_PREFETCH(address) ((void)(address))
+#endif
+
+/// How far ahead in the visiting sequence the sweep loop prefetches: the rows this many visits
+/// ahead, and the two bodies and point state half as far (their indices are read from the row,
+/// which must have arrived first). A random visit waits a memory latency (about 100 ns when the
+/// rows no longer fit the caches, docs/performance.md "Roofline") several times; with the next
+/// visits' addresses known from the sequence, those loads overlap. 16 visits at about 30 ns
+/// each cover the latency twice.
+inline constexpr std::size_t prefetch_rows_ahead = 16;
+
+/// Hints the three cache lines of a row (136 bytes, not line-aligned).
+inline void prefetch_row(const contact_row* row) {
+  const char* bytes = reinterpret_cast<const char*>(row);
+  CDBCM_PREFETCH(bytes);
+  CDBCM_PREFETCH(bytes + 64);
+  CDBCM_PREFETCH(bytes + sizeof(contact_row) - 1);
+}
+
 /// Convergence sums of one sweep, or of one part of it.
 struct sweep_sums {
   double change = 0, impulse = 0, max_change = 0;
@@ -97,10 +119,26 @@ struct nlgs_pass {
   double theta_h, time_step, relax;
   bool by_velocity;
 
-  template <bool SkipImmovable>
+  /// Visits the points of `sequence` in turn. With Prefetch, each visit first hints the memory of
+  /// the visits ahead (prefetch_rows_ahead): the same loads and arithmetic, hence the same bits.
+  template <bool SkipImmovable, bool Prefetch = false>
   CDBCM_SWEEP_LOOP sweep_sums run(std::span<const std::uint32_t> sequence, bool measure, bool record) const {
     double sum_change = 0, sum_impulse = 0, max_change = 0;
-    for (const std::uint32_t a : sequence) {
+    const std::size_t n = sequence.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t a = sequence[k];
+      if constexpr (Prefetch) {
+        constexpr std::size_t far = prefetch_rows_ahead, near = prefetch_rows_ahead / 2;
+        if (k + far < n) prefetch_row(&rows[sequence[k + far]]);
+        if (k + near < n) {
+          const std::uint32_t b = sequence[k + near];
+          const contact_row& ahead = rows[b];
+          CDBCM_PREFETCH(&bodies[ahead.i]);
+          CDBCM_PREFETCH(&bodies[ahead.j]);
+          CDBCM_PREFETCH(&states[b]);
+          if (by_velocity && (measure || record)) CDBCM_PREFETCH(&settled[b]);
+        }
+      }
       contact_row& c = rows[a];
       body::body_velocity& bi = bodies[c.i];  // a line_velocity is one
       body::body_velocity& bj = bodies[c.j];
@@ -148,7 +186,21 @@ struct nlgs_pass {
     }
     return {sum_change, sum_impulse, max_change};
   }
+
+  /// run() with the prefetching chosen at run time (`far`: the rows outgrow the private caches).
+  template <bool SkipImmovable>
+  sweep_sums run_at(std::span<const std::uint32_t> sequence, bool measure, bool record, bool far) const {
+    return far ? run<SkipImmovable, true>(sequence, measure, record)
+               : run<SkipImmovable, false>(sequence, measure, record);
+  }
 };
+
+/// Whether a sweep over `rows` prefetches (solver_parameters::prefetch_above_bytes): below the
+/// bound the rows, states and bodies stay in the private caches, where the hints would only cost
+/// instructions.
+inline bool rows_outgrow_caches(std::span<const contact_row> rows, const solver_parameters& params) {
+  return rows.size() * sizeof(contact_row) > params.prefetch_above_bytes;
+}
 
 /// Residuals of a checked sweep into report; true when both are below their bounds.
 inline bool residuals_converged(solve_report& report, const sweep_sums& sums, bool by_velocity,
@@ -252,6 +304,7 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
                                                                 work.lines, law,       work.settled.data(),
                                                                 theta_h,    time_step, params.relaxation,
                                                                 by_velocity};
+      const bool far_rows = detail::rows_outgrow_caches(rows, params);
       const int available = std::max(1, std::min(static_cast<int>(parts), detail::max_threads()));
       // Segments of about parallel_segment_visits visits, each with the thread count the order's
       // tuner chooses (optional requirement (11); without one, every available thread).
@@ -275,13 +328,13 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
           const bool record = by_velocity && checked(sweep + 1);
           CDBCM_OMP(for schedule(dynamic, 1))
           for (int k = 0; k < static_cast<int>(parts); ++k)
-            work.part_sums[k] =
-                lined.template run<true>(order.part(static_cast<std::uint32_t>(k), sweep), measure, record);
+            work.part_sums[k] = lined.template run_at<true>(order.part(static_cast<std::uint32_t>(k), sweep),
+                                                            measure, record, far_rows);
           if constexpr (sweep::SplitsBoundary<Sweep>) {
             CDBCM_OMP(for schedule(dynamic, 1))
             for (int q = 0; q < static_cast<int>(boundary_parts); ++q)
-              work.part_sums[parts + q] = lined.template run<true>(
-                  order.boundary_part(static_cast<std::uint32_t>(q), sweep), measure, record);
+              work.part_sums[parts + q] = lined.template run_at<true>(
+                  order.boundary_part(static_cast<std::uint32_t>(q), sweep), measure, record, far_rows);
           }
           CDBCM_OMP(single) {
             detail::sweep_sums total;
@@ -290,7 +343,8 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
               total.impulse += s.impulse;
               total.max_change = std::max(total.max_change, s.max_change);
             }
-            const detail::sweep_sums s = lined.template run<true>(order.boundary(sweep), measure, record);
+            const detail::sweep_sums s =
+                lined.template run_at<true>(order.boundary(sweep), measure, record, far_rows);
             total.change += s.change;
             total.impulse += s.impulse;
             total.max_change = std::max(total.max_change, s.max_change);
@@ -323,6 +377,8 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
     else
       work.order.assign(active.begin(), active.end());
     const bool parking = params.park_open && work.parking.parked() > 0;
+    // Prefetch where the rows outgrow the private caches (the choice touches no arithmetic).
+    const bool far_rows = detail::rows_outgrow_caches(rows, params);
     // A point released at the cap's checked sweep earns the solve check_every more sweeps, once, so
     // that it is visited like the others before an unconverged solve stops.
     int limit = params.max_iterations;
@@ -333,7 +389,7 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
       if (hooks_type::arrange_every_sweep || sweep == 0) order.arrange(sequence, sweep);
       const bool measure = checked(sweep) && (!by_velocity || sweep > 0);
       const bool record = by_velocity && checked(sweep + 1);
-      detail::sweep_sums sums = pass.template run<false>(sequence, measure, record);
+      detail::sweep_sums sums = pass.template run_at<false>(sequence, measure, record, far_rows);
       report.iterations = sweep + 1;
       bool released = false;
       if (parking && checked(sweep)) {

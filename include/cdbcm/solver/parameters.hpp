@@ -1,6 +1,7 @@
 #pragma once
 // Runtime parameters of the nonlinear Gauss-Seidel solver and what one solve reports.
 
+#include <cstddef>
 #include <cstdint>
 
 #include "cdbcm/error.hpp"
@@ -55,6 +56,12 @@ struct solver_parameters {
   /// checked at every checked sweep instead (solver/open_parking.hpp; exact: a parked point the law
   /// asks an impulse of rejoins the sweep). Parallel sweep orders sweep every point.
   bool park_open = true;
+  /// Bytes of contact rows above which the sweep loop prefetches the memory of the visits ahead
+  /// (solver/nlgs.hpp, detail::prefetch_rows_ahead). Speed only: the loop does the same loads and
+  /// arithmetic either way, so no result changes. 0 prefetches always; the default, 2 MiB, about
+  /// what the private caches of one core hold, prefetches once the rows come from the shared cache
+  /// or memory, where a visit in random order would wait for each load in turn.
+  std::size_t prefetch_above_bytes = std::size_t{1} << 21;
 
   /// Throws input_error naming the field (solver.tolerance, ...) of a value out of range.
   void validate() const {

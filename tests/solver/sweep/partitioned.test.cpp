@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <numeric>
 #include <set>
 #include <vector>
@@ -286,6 +287,28 @@ TEST_SUITE("solver/sweep/partitioned") {
     const auto serial = run_order<selectable_config>(selectable(sweep_kind::shuffled), 12);
     CHECK(bitwise_equal(serial, run_order<shuffled_config>(cdbcm::solver::sweep::shuffled{}, 12)));
     CHECK(!bitwise_equal(serial, run(2, 12)));
+  }
+
+  TEST_CASE("prefetching the sweep's memory changes no bit, serial or in parts") {
+    // solver_parameters::prefetch_above_bytes: 0 prefetches every sweep, the maximum none. The
+    // 12 x 8 wall has about 400 rows (54 kB), so the default would not prefetch it.
+    using cdbcm::solver::sweep::selectable;
+    using cdbcm::solver::sweep::sweep_kind;
+    const auto with = [](selectable order, std::size_t above) {
+      auto sim = make_wall<selectable_config>(order, 12, 8);
+      auto solver = sim.parameters().solver;
+      solver.prefetch_above_bytes = above;
+      sim.set_solver_parameters(solver);
+      int broken = 0;
+      for (int k = 0; k < 12; ++k) broken += static_cast<int>(sim.step().broken_points);
+      CHECK(broken > 0);  // the block breaks bonds: the steps are not trivial
+      return snapshot(sim);
+    };
+    constexpr std::size_t never = std::numeric_limits<std::size_t>::max();
+    for (const sweep_kind kind : {sweep_kind::shuffled, sweep_kind::forward, sweep_kind::partitioned}) {
+      CAPTURE(static_cast<int>(kind));
+      CHECK(bitwise_equal(with(selectable(kind, 16, 2), 0), with(selectable(kind, 16, 2), never)));
+    }
   }
 
   TEST_CASE("anderson mixing refuses the run-time partitioned order, naming solver.method, before any step") {
