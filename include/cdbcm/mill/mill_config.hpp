@@ -137,7 +137,7 @@ struct numerics_config {
   /// one ring of neighbours) from their fragment, the rest locking again at once; 0 unlocks the
   /// whole fragment (solver::fragment_parameters::release_region).
   int release_region = 0;
-  /// 1 holds open points with no impulse that are not closing out of a serial sweep and checks them
+  /// 1 holds open points with no impulse that are not closing out of the sweep and checks them
   /// at every checked sweep instead (solver/open_parking.hpp; exact); 0 sweeps every point.
   int park_open = 1;
   /// How each step's contact problem is solved: "nlgs" (nonlinear Gauss-Seidel alone, the

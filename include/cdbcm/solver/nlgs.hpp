@@ -234,7 +234,8 @@ struct nlgs_workspace {
   std::vector<laws::velocity2> settled;       ///< each point's relative velocity right after its last solve
   std::vector<detail::sweep_sums> part_sums;  ///< per part of a parallel sweep order
   std::vector<detail::line_velocity> lines;   ///< the velocities, one per cache line, for a parallel sweep
-  open_parking parking;                       ///< the open points held out of a serial sweep
+  open_parking parking;                       ///< the open points held out of the sweep
+  std::vector<std::uint32_t> released;        ///< parked points released during a parallel solve
 };
 
 /// What a solver built on nlgs_solve's serial sweeps does around each sweep; this default does
@@ -290,7 +291,19 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
   }
   if constexpr (sweep::ParallelSweepOrder<Sweep> && std::is_same_v<hooks_type, plain_sweeps>) {
     if (in_parts) {
-      order.partition(rows, active, bodies);
+      // Open points parked as in a serial sweep (solver/open_parking.hpp): the parts are cut from
+      // the points swept; the parked ones are checked on one thread at every checked sweep, and a
+      // point released joins the points swept on one thread at the end of every sweep.
+      work.order.clear();
+      work.released.clear();
+      work.parking.reset_released();
+      if (params.park_open)
+        work.parking.split(std::span<const contact_row>(rows), states, active,
+                           std::span<const body::body_velocity>(bodies), law, theta_h, time_step, work.order);
+      else
+        work.order.assign(active.begin(), active.end());
+      const bool parking = params.park_open && work.parking.parked() > 0;
+      order.partition(rows, std::span<const std::uint32_t>(work.order), bodies);
       const std::uint32_t parts = order.parts();
       std::uint32_t boundary_parts = 0;
       if constexpr (sweep::SplitsBoundary<Sweep>) boundary_parts = order.boundary_parts();
@@ -300,6 +313,7 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
       work.lines.resize(bodies.size());
       for (std::size_t b = 0; b < bodies.size(); ++b)
         static_cast<body::body_velocity&>(work.lines[b]) = bodies[b];
+      const std::span<const detail::line_velocity> lines_read(work.lines);
       const detail::nlgs_pass<Law, detail::line_velocity> lined{rows,       states,    status,
                                                                 work.lines, law,       work.settled.data(),
                                                                 theta_h,    time_step, params.relaxation,
@@ -308,13 +322,22 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
       const int available = std::max(1, std::min(static_cast<int>(parts), detail::max_threads()));
       // Segments of about parallel_segment_visits visits, each with the thread count the order's
       // tuner chooses (optional requirement (11); without one, every available thread).
-      const int per_segment =
-          static_cast<int>(std::max<std::size_t>(1, parallel_segment_visits / active.size()));
+      const std::size_t swept = std::max<std::size_t>(1, work.order.size());
+      const int per_segment = static_cast<int>(std::max<std::size_t>(1, parallel_segment_visits / swept));
       bool stop = false;
-      for (int first = 0; first < params.max_iterations && !stop; first += per_segment) {
-        const int last = std::min(params.max_iterations, first + per_segment);
+      // A point released at the cap's checked sweep earns the solve check_every more sweeps, once,
+      // as in the serial loop.
+      int limit = params.max_iterations;
+      bool extended = false;
+      for (int first = 0, last = 0; first < limit && !stop; first = last) {
+        int length = per_segment;
         [[maybe_unused]] int threads = available;
         if constexpr (requires { order.thread_choice(); }) threads = order.thread_choice().choose(available);
+        // A probe of the other count may be a shorter segment (on a busy machine two threads can
+        // cost 30 times one): the trajectory does not depend on where segments end.
+        if constexpr (requires { order.thread_choice().segment_length(1); })
+          length = order.thread_choice().segment_length(per_segment);
+        last = std::min(limit, first + length);
         const auto started = std::chrono::steady_clock::now();
         // One parallel region per segment (one thread: no team, the same loop); per sweep a
         // barrier after the parts, one after the boundary parts (optional requirement (12)) and
@@ -343,14 +366,36 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
               total.impulse += s.impulse;
               total.max_change = std::max(total.max_change, s.max_change);
             }
-            const detail::sweep_sums s =
-                lined.template run_at<true>(order.boundary(sweep), measure, record, far_rows);
-            total.change += s.change;
-            total.impulse += s.impulse;
-            total.max_change = std::max(total.max_change, s.max_change);
+            const auto add = [&](const detail::sweep_sums& s) {
+              total.change += s.change;
+              total.impulse += s.impulse;
+              total.max_change = std::max(total.max_change, s.max_change);
+            };
+            add(lined.template run_at<true>(order.boundary(sweep), measure, record, far_rows));
+            if (!work.released.empty())
+              add(lined.template run_at<true>(std::span<const std::uint32_t>(work.released), measure, record,
+                                              far_rows));
             report.iterations = sweep + 1;
-            if (measure && detail::residuals_converged(report, total, by_velocity, n_active, params,
-                                                       impulse_floor, velocity_floor)) {
+            bool released = false;
+            if (parking && checked(sweep)) {
+              const parked_sums extra =
+                  work.parking.check(std::span<const contact_row>(rows), states, lines_read, law, theta_h,
+                                     time_step, by_velocity, work.settled, work.released, released);
+              if (measure) {
+                total.change += extra.change;
+                total.max_change = std::max(total.max_change, extra.max_change);
+              }
+              if (released && sweep + 1 >= limit && !extended) {
+                limit = sweep + 1 + params.check_every;
+                extended = true;
+              }
+            }
+            if (parking && record)
+              work.parking.record(std::span<const contact_row>(rows), lines_read, std::span(work.settled));
+            if (measure &&
+                detail::residuals_converged(report, total, by_velocity, n_active, params, impulse_floor,
+                                            velocity_floor) &&
+                !released) {
               report.converged = true;
               stop = true;
             }
@@ -360,10 +405,12 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
           const double seconds =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
           order.thread_choice().record(threads, seconds,
-                                       static_cast<std::uint64_t>(report.iterations - first) * active.size());
+                                       static_cast<std::uint64_t>(report.iterations - first) * swept);
         }
       }
       for (std::size_t b = 0; b < bodies.size(); ++b) bodies[b] = work.lines[b];
+      report.parked_points = static_cast<std::uint32_t>(parking ? work.parking.parked() : 0);
+      report.released_points = parking ? work.parking.released() : 0;
       return report;
     }
   }

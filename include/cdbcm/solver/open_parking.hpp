@@ -41,15 +41,16 @@ struct parked_sums {
 };
 
 /// The parked points of one solve and their checks. Its arrays are kept from solve to solve: no
-/// allocation once they have grown.
+/// allocation once they have grown. Body is the velocity record the solve sweeps (a
+/// body::body_velocity, or one derived from it such as the parallel sweep's line_velocity).
 class open_parking {
  public:
   /// Splits `active` into the points to sweep (appended to `swept`, in the order of `active`) and
   /// the points to park (the file comment's rule).
-  template <laws::ContactLaw Law>
+  template <laws::ContactLaw Law, class Body>
   void split(std::span<const contact_row> rows, std::span<const typename Law::point_state> states,
-             std::span<const std::uint32_t> active, std::span<const body::body_velocity> bodies,
-             const Law& law, double theta_h, double time_step, std::vector<std::uint32_t>& swept) {
+             std::span<const std::uint32_t> active, std::span<const Body> bodies, const Law& law,
+             double theta_h, double time_step, std::vector<std::uint32_t>& swept) {
     parked_.clear();
     for (const std::uint32_t a : active) {
       const contact_row& c = rows[a];
@@ -68,7 +69,8 @@ class open_parking {
   void reset_released() { released_ = 0; }
 
   /// Records each parked point's relative velocity (the sweep before a checked one, velocity norm).
-  void record(std::span<const contact_row> rows, std::span<const body::body_velocity> bodies,
+  template <class Body>
+  void record(std::span<const contact_row> rows, std::span<const Body> bodies,
               std::span<laws::velocity2> settled) const {
     for (const std::uint32_t a : parked_) {
       const contact_row& c = rows[a];
@@ -79,10 +81,10 @@ class open_parking {
   /// At a checked sweep: adds each parked point's velocity change since record() to the returned
   /// sums (if `by_velocity`), and moves every parked point whose law now asks for an impulse to the
   /// end of `swept`, in parking order. Returns the sums; `released_now` is set if any point moved.
-  template <laws::ContactLaw Law>
+  template <laws::ContactLaw Law, class Body>
   parked_sums check(std::span<const contact_row> rows, std::span<const typename Law::point_state> states,
-                    std::span<const body::body_velocity> bodies, const Law& law, double theta_h,
-                    double time_step, bool by_velocity, std::span<const laws::velocity2> settled,
+                    std::span<const Body> bodies, const Law& law, double theta_h, double time_step,
+                    bool by_velocity, std::span<const laws::velocity2> settled,
                     std::vector<std::uint32_t>& swept, bool& released_now) {
     parked_sums sums;
     released_now = false;
@@ -119,10 +121,9 @@ class open_parking {
     return s.r.t == 0 && s.r.n == 0;
   }
 
-  template <class Law>
+  template <class Law, class Body>
   static bool parkable(const contact_row& c, const typename Law::point_state& state,
-                       std::span<const body::body_velocity> bodies, const Law& law, double theta_h,
-                       double time_step) {
+                       std::span<const Body> bodies, const Law& law, double theta_h, double time_step) {
     if (!(c.gap > 0) || c.r_t != 0 || c.r_n != 0) return false;
     const laws::velocity2 u = relative_velocity(c, bodies[c.i], bodies[c.j]);
     if (!(c.gap + theta_h * u.n > 0.5 * c.gap)) return false;

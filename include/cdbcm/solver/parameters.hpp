@@ -54,7 +54,8 @@ struct solver_parameters {
   int anderson_depth = 5;                      ///< sweeps mixed by method anderson, >= 1
   /// Whether open points with no impulse that are not closing are held out of a serial sweep and
   /// checked at every checked sweep instead (solver/open_parking.hpp; exact: a parked point the law
-  /// asks an impulse of rejoins the sweep). Parallel sweep orders sweep every point.
+  /// asks an impulse of rejoins the sweep). With a parallel sweep order the parts are cut from the
+  /// points swept, and the checks and the released points run on one thread after each sweep.
   bool park_open = true;
   /// Bytes of contact rows above which the sweep loop prefetches the memory of the visits ahead
   /// (solver/nlgs.hpp, detail::prefetch_rows_ahead). Speed only: the loop does the same loads and

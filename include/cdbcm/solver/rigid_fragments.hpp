@@ -694,21 +694,15 @@ class rigid_fragments {
   // The straight sides of the reduced problem solved as their two ends (solver/side_merge.hpp),
   // when the law says which points obey one law and the parameters ask for it. An offset may lie
   // 1e-3 of the velocity floor from the ends' interpolation (gaps affine to about 1e-12 m).
-  // Not with a parallel sweep order: with merged sides the partitioned order's trajectory changed
-  // with the thread count (test solver/sweep/partitioned, "one and two OpenMP threads"), which
-  // breaks its promise of bitwise determinism; until that is understood, merging is serial only.
+  // With every sweep order, parallel ones included: merging was serial only for a while, after a
+  // partitioned run's trajectory had changed with the thread count; with the parts as they are now
+  // (the boundary in parts, the velocities copied one per cache line) the rigid-fragment walls of
+  // solver/sweep/partitioned merge sides and give the same bits on one, two and measured threads.
   template <laws::ContactLaw Law, class Sweep>
-  void merge_sides(const fragment_step<typename Law::point_state>& s, const Law& law, const Sweep& order,
+  void merge_sides(const fragment_step<typename Law::point_state>& s, const Law& law, const Sweep& /*order*/,
                    double time_step, double velocity_floor, fragment_report& report) {
     report.merged_sides = report.merged_points = 0;
     side_merge_.clear();
-    if constexpr (sweep::ParallelSweepOrder<Sweep>) {
-      if constexpr (requires { order.parallel(); }) {
-        if (order.parallel()) return;
-      } else {
-        return;
-      }
-    }
     if constexpr (laws::HasMergeablePoints<Law>) {
       if (!params_.merge_sides) return;
       side_merge_.merge(

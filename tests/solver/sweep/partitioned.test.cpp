@@ -367,6 +367,7 @@ TEST_SUITE("solver/sweep/partitioned") {
         total->exact_checks += r.exact_checks;
         total->unlocks += r.unlocks;
         total->relocks += r.relocks;
+        total->merged_sides += r.merged_sides;
       }
       return snapshot(sim);
     };
@@ -375,6 +376,7 @@ TEST_SUITE("solver/sweep/partitioned") {
     CHECK(one_report.checks > 12 * 20);  // most fragments locked in most steps
     CHECK(one_report.exact_checks > 0);  // some minimum-norm tests fail
     CHECK(one_report.unlocks > 0);       // and some fragments are hit hard enough to deform
+    CHECK(one_report.merged_sides > 0);  // straight sides on the plane solved as their two ends
     CHECK(bitwise_equal(one, with(2, nullptr)));
     CHECK(bitwise_equal(one, with(0, nullptr)));
   }

@@ -48,13 +48,37 @@ TEST_SUITE("solver/sweep/thread_tuner") {
     thread_tuner tuner;
     // The first segment is the parallel probe, then everything is serial but the probes.
     const int parallel = run_segments(tuner, 2000, 30e-9, 150e-9);
-    // 1 initial + probes after 8, 16, ..., 512, 512 segments: at most 1 + 9 in 2000.
+    // 1 initial + probes after 8, 16, ..., 512, 1024 segments: at most 1 + 8 in 2000.
     CHECK(parallel <= 10);
     CHECK(parallel >= 5);
     CHECK(!tuner.prefers_many());
     // The time lost against always-serial is the probes': under 3 % here at five times the cost.
     const double spent = (2000 - parallel) * 30e-9 + parallel * 150e-9, serial = 2000 * 30e-9;
     CHECK(spent / serial < 1.03);
+  }
+
+  TEST_CASE("a busy machine whose probes of two threads are lucky: the wins taken back count as losses") {
+    // Another process holds a core but sleeps now and then: the first segment on two threads after
+    // serial ones runs fast (the probe), the next ones five times slower than one thread.
+    thread_tuner tuner;
+    int parallel = 0, previous = 1;
+    double spent = 0;
+    for (int k = 0; k < 4000; ++k) {
+      const int threads = tuner.choose(2);
+      const double cost = threads == 1 ? 30e-9 : (previous == 1 ? 20e-9 : 150e-9);
+      if (threads > 1) ++parallel;
+      spent += cost;
+      tuner.record(threads, 1e5 * cost, 100000);
+      previous = threads;
+    }
+    CHECK(!tuner.prefers_many());
+    // Each lucky probe wins, and the slow segment after it takes the win back: with the wait
+    // restarted at 8 segments after every win, one segment in five would run on two threads
+    // (about 800 here); counted as lost probes, the waits double as on a busy machine: probes
+    // after 8, 16, ..., 1024 and then every 2048 segments, 8 in 4000, two parallel segments each
+    // (the probe and the one that takes it back), and the first two segments.
+    CHECK(parallel <= 40);
+    CHECK(spent / (4000 * 30e-9) < 1.05);
   }
 
   TEST_CASE("when the machine changes, the count follows") {

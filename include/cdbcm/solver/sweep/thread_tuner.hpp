@@ -13,8 +13,17 @@
 // seconds per visit (an exponential average with weight 1/4 for the newest segment), uses the
 // cheaper count (the other one must be 10 % cheaper to take over, so that noise does not flip
 // it), and now and then probes the other one (a probe's figure replaces that count's old average). A probe
-// that loses doubles the wait until the next one (8, 16, ... up to 512 segments), so a loaded machine pays
-// for at most one slow segment in 512; a probe that wins switches at once and resets the wait to 8 segments.
+// that loses doubles the wait until the next one (8, 16, ... up to 2048 segments), and a probe runs a
+// quarter of a segment (segment_length), so a loaded machine pays for at most a quarter of a slow
+// segment in 2048; a probe that wins switches at once and resets the wait to 8 segments. (Measured on
+// the full-scale mill with one other CPU-bound process: a two-thread segment took 28 times a
+// one-thread one, 708 against 25 ns per visit, and whole probes after at most 512 segments made the
+// solve 4 % slower than one thread.)
+// A win that the next segments take back (the count switches back within `reversal_window` segments)
+// was luck, not a change of the machine: on a busy machine a probe of two threads sometimes runs
+// while the other process sleeps. Such a reversal counts as a lost probe, so the wait goes on
+// doubling instead of restarting at 8 (measured: with the restart, a busy machine ran 499 of 4752
+// segments on two threads and the solve was 15 % slower than on one thread).
 
 #include <algorithm>
 #include <cstdint>
@@ -65,16 +74,39 @@ class thread_tuner {
     } else if (cost_[1 - best_] < switch_margin * cost_[best_]) {
       best_ = 1 - best_;  // a margin, so that noise alone does not flip the count back and forth
     }
+    if (since_probe_win_ > 0) --since_probe_win_;
     if (probing_) {
       probing_ = false;
-      wait_ = best_ != before ? first_wait : std::min(2 * wait_before_probe_, longest_wait);
-      wait_before_probe_ = wait_;
+      const int lost_wait = std::min(2 * wait_before_probe_, longest_wait);
+      if (best_ != before) {
+        // A win: switch, and look again soon; the wait a loss would have set is kept in case the
+        // next segments take the win back.
+        wait_ = wait_before_probe_ = first_wait;
+        wait_if_reversed_ = lost_wait;
+        since_probe_win_ = reversal_window;
+      } else {
+        wait_ = wait_before_probe_ = lost_wait;
+      }
     } else if (best_ != before) {
-      wait_ = wait_before_probe_ = first_wait;
+      if (since_probe_win_ > 0) {
+        wait_ = wait_before_probe_ = wait_if_reversed_;  // the win was luck: as if the probe had lost
+        since_probe_win_ = 0;
+      } else {
+        wait_ = wait_before_probe_ = first_wait;
+      }
     } else if (wait_ > 0) {
       --wait_;
     }
   }
+
+  /// Whether the count the last choose() returned is a probe of the other count.
+  bool probing() const { return probing_; }
+  /// The sweeps of the next segment, given a full segment's `sweeps`: a probe runs a quarter of
+  /// them (at least one), since its figure per visit needs only a few sweeps and on a busy machine
+  /// each of them may cost many times a serial one.
+  int segment_length(int sweeps) const { return probing_ ? std::max(1, sweeps / probe_shortening) : sweeps; }
+  /// How many times shorter than a segment a probe is.
+  static constexpr int probe_shortening = 4;
 
   /// The count in use now outside probes: 1, or more than 1 (true).
   bool prefers_many() const { return best_ == many; }
@@ -91,7 +123,8 @@ class thread_tuner {
   static constexpr int one = 0, many = 1;
   static constexpr double newest_weight = 0.25;
   static constexpr double switch_margin = 0.9;
-  static constexpr int first_wait = 8, longest_wait = 512;
+  static constexpr int first_wait = 8, longest_wait = 2048;
+  static constexpr int reversal_window = 8;  // segments after a probe's win in which a switch back undoes it
   int fixed_ = 0;
   std::uint64_t segments_ = 0, parallel_segments_ = 0;
   double cost_[2] = {0, 0};
@@ -101,6 +134,8 @@ class thread_tuner {
   bool probing_ = false;
   int wait_ = first_wait;
   int wait_before_probe_ = first_wait;
+  int wait_if_reversed_ = first_wait;  // the wait to restore when a probe's win is taken back
+  int since_probe_win_ = 0;            // segments left in which a switch back undoes the last win
 };
 
 }  // namespace cdbcm::solver::sweep
