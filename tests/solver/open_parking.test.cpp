@@ -50,60 +50,49 @@ double impulse_between(const Sim& sim, body::body_index a, body::body_index b) {
     if ((c.i == a && c.j == b) || (c.i == b && c.j == a)) r += c.r_n;
   return r;
 }
+// One step of the column parked and swept with Config's sweep order: the parked solve releases the
+// gap it closes and ends with the swept solve's impulses and motion.
+template <class Config>
+void expect_parked_solve_is_the_swept_one() {
+  auto parked = column<Config>(true);
+  auto swept = column<Config>(false);
+  const step_report rp = parked.step();
+  const step_report rs = swept.step();
+  REQUIRE(rp.solve.converged);
+  REQUIRE(rs.solve.converged);
+  CHECK(rs.solve.parked_points == 0);
+  CHECK(rs.solve.released_points == 0);
+  // B-C (two points) released; B-D (two points) and the corner points of D with A and C stay
+  // parked to the end.
+  CHECK(rp.solve.released_points == 2);
+  CHECK(rp.solve.parked_points >= 2);
+  CHECK(impulse_between(parked, 1, 2) > 0);
+  CHECK(impulse_between(parked, 1, 2) == doctest::Approx(impulse_between(swept, 1, 2)).epsilon(1e-6));
+  CHECK(impulse_between(parked, 1, 3) == 0);
+  // The same motion: every body's velocity as in the solve that sweeps every point. With a
+  // unique solution (a column: the impulses are determined) and tolerance 1e-10, the two
+  // Gauss-Seidel histories end within 1e-7 m/s of it.
+  for (body::body_index b = 0; b < 4; ++b) {
+    CAPTURE(b);
+    CHECK(parked.bodies().velocity(b).x() ==
+          doctest::Approx(swept.bodies().velocity(b).x()).scale(1).epsilon(1e-7));
+    CHECK(parked.bodies().velocity(b).y() ==
+          doctest::Approx(swept.bodies().velocity(b).y()).scale(1).epsilon(1e-7));
+    CHECK(parked.bodies().omega(b) == doctest::Approx(swept.bodies().omega(b)).scale(1).epsilon(1e-5));
+  }
+  // C moves up with B, closing the gap within the step: u_n = -gap / h at the end.
+  CHECK(parked.bodies().velocity(2).y() > 0.5);
+}
 }  // namespace
 
 TEST_SUITE("solver/open_parking") {
   TEST_CASE("a parked point the solve closes is released and loaded; one that stays open keeps no impulse") {
-    auto parked = column(true);
-    auto swept = column(false);
-    const step_report rp = parked.step();
-    const step_report rs = swept.step();
-    REQUIRE(rp.solve.converged);
-    REQUIRE(rs.solve.converged);
-    CHECK(rs.solve.parked_points == 0);
-    CHECK(rs.solve.released_points == 0);
-    // B-C (two points) released; B-D (two points) and the corner points of D with A and C stay
-    // parked to the end.
-    CHECK(rp.solve.released_points == 2);
-    CHECK(rp.solve.parked_points >= 2);
-    CHECK(impulse_between(parked, 1, 2) > 0);
-    CHECK(impulse_between(parked, 1, 2) == doctest::Approx(impulse_between(swept, 1, 2)).epsilon(1e-6));
-    CHECK(impulse_between(parked, 1, 3) == 0);
-    // The same motion: every body's velocity as in the solve that sweeps every point. With a
-    // unique solution (a column: the impulses are determined) and tolerance 1e-10, the two
-    // Gauss-Seidel histories end within 1e-7 m/s of it.
-    for (body::body_index b = 0; b < 4; ++b) {
-      CAPTURE(b);
-      CHECK(parked.bodies().velocity(b).x() ==
-            doctest::Approx(swept.bodies().velocity(b).x()).scale(1).epsilon(1e-7));
-      CHECK(parked.bodies().velocity(b).y() ==
-            doctest::Approx(swept.bodies().velocity(b).y()).scale(1).epsilon(1e-7));
-      CHECK(parked.bodies().omega(b) == doctest::Approx(swept.bodies().omega(b)).scale(1).epsilon(1e-5));
-    }
-    // C moves up with B, closing the gap within the step: u_n = -gap / h at the end.
-    CHECK(parked.bodies().velocity(2).y() > 0.5);
+    expect_parked_solve_is_the_swept_one<default_config>();
   }
 
   TEST_CASE(
       "in parts too: the parked point the solve closes is released, and the motion is the swept solve's") {
-    auto parked = column<partitioned_config>(true);
-    auto swept = column<partitioned_config>(false);
-    REQUIRE(solver::sweep::sweeps_in_parts(parked.sweep_order()));
-    const step_report rp = parked.step();
-    const step_report rs = swept.step();
-    REQUIRE(rp.solve.converged);
-    REQUIRE(rs.solve.converged);
-    CHECK(rs.solve.parked_points == 0);
-    CHECK(rp.solve.released_points == 2);
-    CHECK(rp.solve.parked_points >= 2);
-    CHECK(impulse_between(parked, 1, 2) == doctest::Approx(impulse_between(swept, 1, 2)).epsilon(1e-6));
-    CHECK(impulse_between(parked, 1, 3) == 0);
-    // As above: a unique solution, tolerance 1e-10, both histories within 1e-7 m/s of it.
-    for (body::body_index b = 0; b < 4; ++b) {
-      CAPTURE(b);
-      CHECK(parked.bodies().velocity(b).y() ==
-            doctest::Approx(swept.bodies().velocity(b).y()).scale(1).epsilon(1e-7));
-    }
-    CHECK(parked.bodies().velocity(2).y() > 0.5);
+    REQUIRE(solver::sweep::sweeps_in_parts(column<partitioned_config>(true).sweep_order()));
+    expect_parked_solve_is_the_swept_one<partitioned_config>();
   }
 }

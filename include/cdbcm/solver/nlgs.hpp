@@ -278,6 +278,31 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
     return (sweep + 1) >= params.min_iterations &&
            ((sweep + 1) % params.check_every == 0 || sweep + 1 == params.max_iterations);
   };
+  // The watch of the parked points after sweep `sweep` (solver/open_parking.hpp), the same in the
+  // serial and the parallel loops. On a checked sweep each parked point's velocity change enters
+  // `sums` (if measured) and a point its law asks an impulse of moves to `swept`; a release at the
+  // cap's checked sweep earns the solve check_every more sweeps (`limit`), once (`extended`). The
+  // sweep before a checked one records their velocities. `view` is the velocity records swept.
+  // Returns whether a point was released.
+  const auto watch_parked = [&](int sweep, bool measure, bool record, auto view, detail::sweep_sums& sums,
+                                std::vector<std::uint32_t>& swept, int& limit, bool& extended) {
+    bool released = false;
+    if (checked(sweep)) {
+      const parked_sums extra =
+          work.parking.check(std::span<const contact_row>(rows), states, view, law, theta_h, time_step,
+                             by_velocity, work.settled, swept, released);
+      if (measure) {
+        sums.change += extra.change;
+        sums.max_change = std::max(sums.max_change, extra.max_change);
+      }
+      if (released && sweep + 1 >= limit && !extended) {
+        limit = sweep + 1 + params.check_every;
+        extended = true;
+      }
+    }
+    if (record) work.parking.record(std::span<const contact_row>(rows), view, std::span(work.settled));
+    return released;
+  };
 
   report.converged = false;
   bool in_parts = false;
@@ -376,22 +401,8 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
               add(lined.template run_at<true>(std::span<const std::uint32_t>(work.released), measure, record,
                                               far_rows));
             report.iterations = sweep + 1;
-            bool released = false;
-            if (parking && checked(sweep)) {
-              const parked_sums extra =
-                  work.parking.check(std::span<const contact_row>(rows), states, lines_read, law, theta_h,
-                                     time_step, by_velocity, work.settled, work.released, released);
-              if (measure) {
-                total.change += extra.change;
-                total.max_change = std::max(total.max_change, extra.max_change);
-              }
-              if (released && sweep + 1 >= limit && !extended) {
-                limit = sweep + 1 + params.check_every;
-                extended = true;
-              }
-            }
-            if (parking && record)
-              work.parking.record(std::span<const contact_row>(rows), lines_read, std::span(work.settled));
+            const bool released = parking && watch_parked(sweep, measure, record, lines_read, total,
+                                                          work.released, limit, extended);
             if (measure &&
                 detail::residuals_converged(report, total, by_velocity, n_active, params, impulse_floor,
                                             velocity_floor) &&
@@ -438,23 +449,9 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
       const bool record = by_velocity && checked(sweep + 1);
       detail::sweep_sums sums = pass.template run_at<false>(sequence, measure, record, far_rows);
       report.iterations = sweep + 1;
-      bool released = false;
-      if (parking && checked(sweep)) {
-        const parked_sums extra = work.parking.check(
-            std::span<const contact_row>(rows), states, std::span<const body::body_velocity>(bodies), law,
-            theta_h, time_step, by_velocity, work.settled, work.order, released);
-        if (measure) {
-          sums.change += extra.change;
-          sums.max_change = std::max(sums.max_change, extra.max_change);
-        }
-        if (released && sweep + 1 >= limit && !extended) {
-          limit = sweep + 1 + params.check_every;
-          extended = true;
-        }
-      }
-      if (parking && record)
-        work.parking.record(std::span<const contact_row>(rows), std::span<const body::body_velocity>(bodies),
-                            work.settled);
+      const bool released =
+          parking && watch_parked(sweep, measure, record, std::span<const body::body_velocity>(bodies), sums,
+                                  work.order, limit, extended);
       if (measure &&
           detail::residuals_converged(report, sums, by_velocity, n_active, params, impulse_floor,
                                       velocity_floor) &&
