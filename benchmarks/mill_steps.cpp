@@ -292,7 +292,8 @@ int main(int argc, char** argv) {
                 std::chrono::duration<double>(clock::now() - t_build).count());
     std::fflush(stdout);
     double solve = 0, detection = 0, prepare = 0, check = 0, reduce = 0, reduced_points = 0, points = 0,
-           merged_sides = 0, merged_points = 0, parked = 0, released = 0;
+           merged_sides = 0, merged_points = 0, parked = 0, released = 0, glued_points = 0, locked = 0,
+           locked_cells = 0;
     long sweeps = 0, subspace = 0, unlocks = 0, resolves = 0, checks = 0, capped = 0;
     const auto t0 = clock::now();
     for (long s = 0; s < steps; ++s) {
@@ -332,6 +333,9 @@ int main(int argc, char** argv) {
       }
       unlocks += r.fragments.unlocks;
       reduced_points += r.fragments.reduced_points;
+      glued_points += r.fragments.reduced_glued_points;
+      locked += r.fragments.locked;
+      locked_cells += r.fragments.locked_cells;
       merged_sides += r.fragments.merged_sides;
       merged_points += r.fragments.merged_points;
       points += r.solve.active_points;
@@ -365,6 +369,12 @@ int main(int argc, char** argv) {
         "points per step: %.0f, of them in the reduced sweep (rigid fragments) %.0f, after %.0f merged sides "
         "took out %.0f; open points parked out of the sweep %.0f, released into it %.2f\n",
         per(points), per(reduced_points), per(merged_sides), per(merged_points), per(parked), per(released));
+    if (locked > 0)
+      std::printf(
+          "rigid fragments per step: %.1f locked with %.0f cells; bonded points in the reduced sweep (cells "
+          "of "
+          "unlocked fragments and released regions) %.1f\n",
+          per(locked), per(locked_cells), per(glued_points));
     if (sim.sweep_order().parallel()) {
       const auto& tuner = sim.sweep_order().thread_choice();
       std::printf(

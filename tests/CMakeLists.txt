@@ -188,6 +188,13 @@ foreach(entry IN LISTS cdbcm_cli_programs)
   set_tests_properties(cli/${shown}/help cli/${shown}/version cli/${shown}/unknown_option cli/${shown}/bad_value
                        PROPERTIES LABELS cli)
 endforeach()
+if(CDBCM_BUILD_EXAMPLES)
+  # A crushing series writes one row per seed into strengths.csv (rewritten after every seed).
+  add_test(NAME examples/03_crush_one_particle/series
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:example_03_crush_one_particle>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/crush_series -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_crush_series.cmake")
+  set_tests_properties(examples/03_crush_one_particle/series PROPERTIES LABELS cli)
+endif()
 add_test(NAME cli/headers_do_not_include_cli11
          COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${PROJECT_SOURCE_DIR}/include
                  -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/no_cli11_in_headers.cmake")

@@ -289,6 +289,21 @@ std::string run_json(const cdbcm::scenarios::crushing_spec& s, const cdbcm::scen
   return j;
 }
 
+// strengths.csv: one row per seed, rewritten atomically after every seed, so that a long series
+// that is stopped keeps the seeds it finished.
+void write_strengths(const std::filesystem::path& dir, const std::vector<strength_row>& rows) {
+  cdbcm::io::write_file_atomically(dir / "strengths.csv", [&](std::ostream& out) {
+    out.precision(10);
+    out << "seed,cells,peak_force,F_over_CnD,bonds,fragments,approach_at_peak_m,approach_at_split_m,"
+           "steps,unconverged_steps,load_at_split_N_per_m,seconds\n";
+    for (const auto& row : rows)
+      out << row.seed << ',' << row.cells << ',' << row.peak_force << ',' << row.strength << ',' << row.bonds
+          << ',' << row.fragments << ',' << row.approach_at_peak << ',' << row.approach_at_split << ','
+          << row.steps << ',' << row.unconverged_steps << ',' << row.load_at_split << ',' << row.seconds
+          << '\n';
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -341,6 +356,7 @@ int main(int argc, char** argv) {
       total_steps += r.steps;
       total_unconverged += r.unconverged_steps;
       rows.push_back(row);
+      if (o.seeds > 1) write_strengths(o.output_dir, rows);
       if (k == 0) {
         write_details(o.output_dir, r);
         first = std::move(r);
@@ -356,18 +372,6 @@ int main(int argc, char** argv) {
     const statistics st = stats_of(strengths), sp = stats_of(peaks);
     const auto unsplit = std::count_if(rows.begin(), rows.end(),
                                        [](const strength_row& r) { return r.approach_at_split < 0; });
-    if (o.seeds > 1) {
-      cdbcm::io::write_file_atomically(o.output_dir / "strengths.csv", [&](std::ostream& out) {
-        out.precision(10);
-        out << "seed,cells,peak_force,F_over_CnD,bonds,fragments,approach_at_peak_m,approach_at_split_m,"
-               "steps,unconverged_steps,load_at_split_N_per_m,seconds\n";
-        for (const auto& row : rows)
-          out << row.seed << ',' << row.cells << ',' << row.peak_force << ',' << row.strength << ','
-              << row.bonds << ',' << row.fragments << ',' << row.approach_at_peak << ','
-              << row.approach_at_split << ',' << row.steps << ',' << row.unconverged_steps << ','
-              << row.load_at_split << ',' << row.seconds << '\n';
-      });
-    }
 
     std::string j = "{\n  \"program\": \"03_crush_one_particle\",\n";
     j += spec_json(o.spec) + ",\n";

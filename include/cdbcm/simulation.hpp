@@ -436,6 +436,7 @@ class simulation {
     ar.io(contact_solver_.nlgs.order);
     ar.io(contact_solver_.nlgs.settled);
     ar.io(impulses_);
+    ar.io(bond_impulses_);
     ar.io(manifold_cache_);
     ar.io(bonds_);
     ar.io(bond_points_);
@@ -582,7 +583,9 @@ class simulation {
     const double alert = params_.alert_distance;
     const bool rebuilt = neighbours_.update(q_mid_, bodies_.bounding_radii(), alert, params_.verlet_skin);
 
-    manifold_cache_next_.reset(neighbours_.pairs().size());
+    // Sized by the last step's manifolds (it grows if more come): most neighbour pairs are
+    // bonded cells, which never reach the narrow phase.
+    manifold_cache_next_.reset(manifold_cache_.size());
     for (const auto& [a, b] : neighbours_.pairs()) {
       if (!bodies_.is_dynamic(a) && !bodies_.is_dynamic(b)) continue;
       // A bonded pair is handled by its bond points only (no double constraint at gap 0).
@@ -811,7 +814,7 @@ class simulation {
       if (!law_.is_active(p, states_[a])) continue;
       status_[a] = laws::contact_status::open;
       active_.push_back(static_cast<std::uint32_t>(a));
-      if (const laws::impulse2* old = impulses_.find(info.key)) {
+      if (const laws::impulse2* old = previous_impulse(info)) {
         c.r_t = old->t;
         c.r_n = old->n;
         solver::apply_impulse(c, vel[c.i], vel[c.j], c.r_t, c.r_n);
@@ -849,14 +852,32 @@ class simulation {
     }
   }
 
+  // The warm start of a point: its impulse of the last step if it was active and carried one.
+  // Bonded points keep theirs by bond point (persistent, one array slot each), the others by
+  // contact identity in the hash table: the table then holds the few thousand frictional points,
+  // not the bed's 10^4-10^5 bonded ones.
+  const laws::impulse2* previous_impulse(const contact_info& info) const {
+    if (info.source == contact_source::bond) {
+      if (info.source_index >= bond_impulses_.size()) return nullptr;
+      const laws::impulse2& r = bond_impulses_[info.source_index];
+      return r.t != 0 || r.n != 0 ? &r : nullptr;
+    }
+    return impulses_.find(info.key);
+  }
+
   void remember_impulses() {
-    impulses_.reset(active_.size());
+    impulses_.reset(impulses_.size());
+    bond_impulses_.assign(bond_points_.size(), laws::impulse2{0, 0});
     for (const std::uint32_t a : active_) {
       const auto& c = rows_[a];
       // A point that just broke restarts as a frictional contact from its compressive part only.
       const laws::impulse2 r =
           just_broke_[a] ? laws::impulse2{0, std::max(c.r_n, 0.0)} : laws::impulse2{c.r_t, c.r_n};
-      if (r.t != 0 || r.n != 0) impulses_.insert(infos_[a].key, r);
+      if (r.t == 0 && r.n == 0) continue;
+      if (infos_[a].source == contact_source::bond)
+        bond_impulses_[infos_[a].source_index] = r;
+      else
+        impulses_.insert(infos_[a].key, r);
     }
   }
 
@@ -888,7 +909,8 @@ class simulation {
   std::vector<laws::contact_status> status_;
   std::vector<std::uint32_t> active_;
   solver::contact_solver<solver::linear_solver_of_t<Config>> contact_solver_;
-  solver::contact_table<laws::impulse2> impulses_;
+  solver::contact_table<laws::impulse2> impulses_;  // warm start of the points that are not bonded
+  std::vector<laws::impulse2> bond_impulses_;       // warm start per bond point (0, 0: none)
   solver::contact_table<contact::pair_manifold> manifold_cache_, manifold_cache_next_;
   struct bond_record {
     body::body_index a, b;  ///< candidate and antagonist

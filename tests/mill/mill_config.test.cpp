@@ -265,8 +265,9 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 42);
-  CHECK(keys.size() == 42);
+  CHECK(count == 43);
+  CHECK(keys.size() == 43);
+  CHECK(keys.count("numerics.relock_steps") == 1);
   CHECK(keys.count("numerics.sweep") == 1);
   CHECK(keys.count("material.drift_correction") == 1);
   CHECK(keys.count("material.drift_stage") == 1);
@@ -337,6 +338,10 @@ TEST_CASE("integer fields out of range") {
   c = {};
   c.numerics.sweep_block = 0;
   CHECK(field_of_error(c) == "numerics.sweep_block");
+  c = {};
+  c.numerics.relock_steps = 0;
+  CHECK(field_of_error(c) == "numerics.relock_steps");
+  CHECK(contains(validation_error(c), "got 0"));
   c = {};
   c.output.samples = 0;
   CHECK(field_of_error(c) == "output.samples");

@@ -47,7 +47,7 @@ inline constexpr char checkpoint_magic[8] = {'C', 'D', 'B', 'C', 'M', 'C', 'K', 
 /// 2: the solver method and its subspace interval joined the simulation's parameter tag.
 /// 3: the bodies made of wall material and the applied forces (simulation::set_wall_material,
 ///    set_applied_force) follow the plane walls.
-inline constexpr std::uint32_t checkpoint_format_version = 3;
+inline constexpr std::uint32_t checkpoint_format_version = 4;
 inline constexpr std::size_t checkpoint_header_size = 32;
 
 /// FNV-1a 64 of `bytes`, continuing from `h`.

@@ -137,6 +137,10 @@ struct numerics_config {
   /// one ring of neighbours) from their fragment, the rest locking again at once; 0 unlocks the
   /// whole fragment (solver::fragment_parameters::release_region).
   int release_region = 0;
+  /// With rigid fragments: consecutive steps with every internal point intact and sticking before
+  /// an unlocked fragment (or a released cell) rejoins the rigid solve
+  /// (solver::fragment_parameters::relock_steps).
+  int relock_steps = 20;
   /// 1 holds open points with no impulse that are not closing out of the sweep and checks them
   /// at every checked sweep instead (solver/open_parking.hpp; exact); 0 sweeps every point.
   int park_open = 1;
@@ -231,6 +235,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "fragments", c.numerics.fragments);
   visit("numerics", "merge_sides", c.numerics.merge_sides);
   visit("numerics", "release_region", c.numerics.release_region);
+  visit("numerics", "relock_steps", c.numerics.relock_steps);
   visit("numerics", "park_open", c.numerics.park_open);
   visit("numerics", "solver", c.numerics.solver);
   visit("numerics", "sweep", c.numerics.sweep);
@@ -447,6 +452,7 @@ inline void mill_config::validate() const {
   detail::check_int("numerics.sweep_parts", numerics.sweep_parts, 1, 4096);
   detail::check_int("numerics.merge_sides", numerics.merge_sides, 0, 1);
   detail::check_int("numerics.release_region", numerics.release_region, 0, 1);
+  detail::check_int("numerics.relock_steps", numerics.relock_steps, 1, 1000000000);
   detail::check_int("numerics.park_open", numerics.park_open, 0, 1);
   detail::check_int("numerics.sweep_threads", numerics.sweep_threads, 0, 4096);
   if (sweep_kind == solver::sweep::sweep_kind::partitioned && numerics.solver == "anderson")

@@ -106,6 +106,7 @@ inline simulation_parameters run_parameters(const mill_config& c) {
       c.numerics.fragments == "rigid" ? solver::fragment_mode::rigid : solver::fragment_mode::cells;
   p.fragments.merge_sides = c.numerics.merge_sides != 0;
   p.fragments.release_region = c.numerics.release_region != 0;
+  p.fragments.relock_steps = c.numerics.relock_steps;
   p.solver.park_open = c.numerics.park_open != 0;
   p.solver.method = c.numerics.solver == "subspace"   ? solver::solver_method::subspace
                     : c.numerics.solver == "anderson" ? solver::solver_method::anderson

@@ -108,10 +108,12 @@ struct fragment_report {
   std::uint32_t released_cells =
       0;  ///< cells released from their fragments (release_region) when the step ended
   std::uint32_t reduced_points = 0;  ///< points in the last reduced sweep (0 when nothing was locked)
-  std::uint32_t merged_sides = 0;    ///< straight sides solved as their two ends in the last reduced sweep
-  std::uint32_t merged_points = 0;   ///< interior points those sides took out of it
-  double reduce_seconds = 0;         ///< building the reduced problems and writing back (s)
-  double check_seconds = 0;          ///< the internal checks (s)
+  /// Of them, bonded points (of unlocked fragments and released cells), swept at the cell level.
+  std::uint32_t reduced_glued_points = 0;
+  std::uint32_t merged_sides = 0;   ///< straight sides solved as their two ends in the last reduced sweep
+  std::uint32_t merged_points = 0;  ///< interior points those sides took out of it
+  double reduce_seconds = 0;        ///< building the reduced problems and writing back (s)
+  double check_seconds = 0;         ///< the internal checks (s)
 };
 
 /// An interface with both points intact: it glues cells a and b. Its points are the glue points
@@ -280,6 +282,9 @@ class rigid_fragments {
       }
       merge_sides(s, law, order, time_step, velocity_floor, report);
       report.reduced_points = static_cast<std::uint32_t>(reduced_active_.size());
+      report.reduced_glued_points = static_cast<std::uint32_t>(
+          std::count_if(reduced_index_.begin(), reduced_index_.end(),
+                        [&](std::uint32_t a) { return s.row_glue[a] != no_glue; }));
       const solve_report r = solver.template solve<Law, Sweep>(
           reduced_rows_, reduced_states_, reduced_status_, reduced_active_, reduced_velocities_, law, order,
           theta_h, time_step, params, impulse_floor, velocity_floor);

@@ -8,8 +8,10 @@
 // once its capacity has grown to the number of contacts, and results independent of the
 // table's internal order (it is only queried).
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 namespace cdbcm::solver {
@@ -29,56 +31,91 @@ inline std::uint64_t pair_key(std::uint32_t candidate, std::uint32_t antagonist)
 }
 
 /// Open-addressing hash table from contact_key to the last step's impulse (or any Value):
-/// the warm start. Sized once per step, no allocation when the number of points does not grow.
+/// the warm start. Sized once per step, no allocation once it has grown to the step's entries.
+///
+/// Layout. The probed slots hold only the key and an index (16 bytes, four to a cache line); the
+/// values sit in a dense array in insertion order. A lookup that misses touches one slot line,
+/// one that hits touches one value more. With the values in the slots (a 136-byte manifold each)
+/// the table of the full-scale mill's 10^4 cell pairs was about 20 MB, and every lookup and the
+/// clearing of every slot at each step went to memory (docs/performance.md, "Detection and warm
+/// start at the cell level"). Lookups do not depend on the capacity, the probing order or the
+/// growth history: the table is only queried, so a checkpoint stores the entries and the restored
+/// table answers alike.
 template <class Value>
 class contact_table {
  public:
-  /// Empties the table and makes room for n entries at a load factor of at most 1/2.
+  /// Empties the table and makes room for n entries at a load factor of at most 1/2; it grows
+  /// beyond that by itself (n is a hint: the expected number of entries).
   void reset(std::size_t n) {
-    const std::size_t wanted = std::bit_ceil(std::max<std::size_t>(16, 2 * n));
-    if (slots_.size() < wanted) slots_.resize(wanted);
-    for (auto& s : slots_) s.used = false;
+    slots_.assign(slot_count_for(n), slot{});
     mask_ = slots_.size() - 1;
-    size_ = 0;
+    keys_.clear();
+    values_.clear();
   }
-
-  /// Inserts or overwrites. reset() must have made room for every entry inserted since.
+  /// Inserts or overwrites.
   void insert(const contact_key& key, const Value& value) {
+    if (2 * (keys_.size() + 1) > slots_.size()) grow();
     std::size_t k = hash(key) & mask_;
-    while (slots_[k].used && !(slots_[k].key == key)) k = (k + 1) & mask_;
-    if (!slots_[k].used) ++size_;
-    slots_[k] = {key, value, true};
+    while (slots_[k].index != empty && !slots_[k].holds(key)) k = (k + 1) & mask_;
+    if (slots_[k].index != empty) {
+      values_[slots_[k].index] = value;
+      return;
+    }
+    slots_[k] = {key.pair, key.feature, static_cast<std::uint32_t>(keys_.size())};
+    keys_.push_back(key);
+    values_.push_back(value);
   }
-
-  /// The stored value, or nullptr.
+  /// The stored value, or nullptr (valid until the next insert or reset).
   const Value* find(const contact_key& key) const {
     if (slots_.empty()) return nullptr;
     std::size_t k = hash(key) & mask_;
-    while (slots_[k].used) {
-      if (slots_[k].key == key) return &slots_[k].value;
+    while (slots_[k].index != empty) {
+      if (slots_[k].holds(key)) return &values_[slots_[k].index];
       k = (k + 1) & mask_;
     }
     return nullptr;
   }
-
   /// Number of entries.
-  std::size_t size() const { return size_; }
-
-  /// Slots (layout included) and counters, for restart checkpoints (io/checkpoint.hpp): a
-  /// restored table answers every lookup and grows exactly as the original.
+  std::size_t size() const { return keys_.size(); }
+  /// The entries in insertion order, for restart checkpoints (io/checkpoint.hpp); a restored
+  /// table is rebuilt from them.
   template <class Archive>
   void serialize(Archive& ar) {
-    ar.io(slots_);
-    ar.io(mask_);
-    ar.io(size_);
+    ar.io(keys_);
+    ar.io(values_);
+    if constexpr (Archive::loading) {
+      if (keys_.size() != values_.size())
+        throw std::runtime_error("contact_table: keys and values differ in number");
+      std::vector<contact_key> keys = std::move(keys_);
+      std::vector<Value> values = std::move(values_);
+      reset(keys.size());
+      for (std::size_t e = 0; e < keys.size(); ++e) insert(keys[e], values[e]);
+    }
   }
 
  private:
+  static constexpr std::uint32_t empty = 0xFFFFFFFFu;
   struct slot {
-    contact_key key;
-    Value value{};
-    bool used = false;
+    std::uint64_t pair = 0;
+    std::uint32_t feature = 0;
+    std::uint32_t index = empty;  // into keys_ and values_
+    bool holds(const contact_key& key) const { return pair == key.pair && feature == key.feature; }
   };
+  static_assert(sizeof(slot) == 16);
+
+  static std::size_t slot_count_for(std::size_t n) { return std::bit_ceil(std::max<std::size_t>(16, 2 * n)); }
+
+  // Doubles the slots and re-inserts the entries in their order (the values stay where they are).
+  void grow() {
+    slots_.assign(2 * std::max<std::size_t>(slots_.size(), 8), slot{});
+    mask_ = slots_.size() - 1;
+    for (std::uint32_t e = 0; e < keys_.size(); ++e) {
+      std::size_t k = hash(keys_[e]) & mask_;
+      while (slots_[k].index != empty) k = (k + 1) & mask_;
+      slots_[k] = {keys_[e].pair, keys_[e].feature, e};
+    }
+  }
+
   static std::size_t hash(const contact_key& key) {
     std::uint64_t h = key.pair * 0x9E3779B97F4A7C15ull ^ (key.feature + 0x632BE59BD9B4E019ull);
     h ^= h >> 29;
@@ -86,9 +123,10 @@ class contact_table {
     h ^= h >> 32;
     return static_cast<std::size_t>(h);
   }
-  std::vector<slot> slots_;
-  std::size_t mask_ = 0;
-  std::size_t size_ = 0;
-};
 
+  std::vector<slot> slots_;
+  std::vector<contact_key> keys_;
+  std::vector<Value> values_;
+  std::size_t mask_ = 0;
+};
 }  // namespace cdbcm::solver
