@@ -395,6 +395,20 @@ if(CDBCM_BUILD_APPS AND CDBCM_PYTHON3)
                    --group "x=${PROJECT_SOURCE_DIR}/tests/data/compare_runs/run_*")
   set_tests_properties(compare_runs/event_statistics PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "tension share +0\\.5 \\+- 0\\.236 .*particles with events +2\\.5 \\+- 0\\.707 ")
+  # tools/crush_stats.py on hand-made series (strengths 1 and 2 in one run, 4 in another): merged by
+  # seed, mean 2.33, CV 0.65 (sample standard deviation 1.53), median 2, Weibull m 1.65 (the
+  # least-squares slope on the three points), one seed never split; a seed found twice is refused.
+  add_test(NAME crush_stats/merged_series
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/crush_stats.py" --label t
+                   "${PROJECT_SOURCE_DIR}/tests/data/crush_stats/a" "${PROJECT_SOURCE_DIR}/tests/data/crush_stats/b"
+                   --against "${PROJECT_SOURCE_DIR}/tests/data/crush_stats/a")
+  set_tests_properties(crush_stats/merged_series PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "\\| t \\| 3 \\| 310 \\| 2\\.33 \\| 0\\.65 \\| 2\\.00 \\| 1\\.00 \\| 4\\.00 \\| 1\\.65 \\| 1 \\| 60 / 750 \\| 100-200 \\|.*2 of 2 within 1 %")
+  add_test(NAME crush_stats/duplicate_seed
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/crush_stats.py"
+                   "${PROJECT_SOURCE_DIR}/tests/data/crush_stats/a" "${PROJECT_SOURCE_DIR}/tests/data/crush_stats/a")
+  set_tests_properties(crush_stats/duplicate_seed PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "seed 1 appears twice")
   add_test(NAME mill_sweep/seeds_slurm_script
            COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/mill_sweep.py" --program $<TARGET_FILE:cdbcm-mill>
                    --output-root "${CMAKE_CURRENT_BINARY_DIR}/mill_sweep_slurm_seeds" --seeds 1,3-4
