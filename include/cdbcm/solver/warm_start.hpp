@@ -35,9 +35,9 @@ inline std::uint64_t pair_key(std::uint32_t candidate, std::uint32_t antagonist)
 ///
 /// Layout. The probed slots hold only the key and an index (16 bytes, four to a cache line); the
 /// values sit in a dense array in insertion order. A lookup that misses touches one slot line,
-/// one that hits touches one value more. With the values in the slots (a 136-byte manifold each)
-/// the table of the full-scale mill's 10^4 cell pairs was about 20 MB, and every lookup and the
-/// clearing of every slot at each step went to memory (docs/performance.md, "Detection and warm
+/// one that hits touches one value more. With the values in the slots (160 bytes each with a
+/// manifold) the table sized for the full-scale mill's cell pairs took megabytes, and every lookup
+/// and the clearing of every slot at each step went to memory (docs/performance.md, "Detection and warm
 /// start at the cell level"). Lookups do not depend on the capacity, the probing order or the
 /// growth history: the table is only queried, so a checkpoint stores the entries and the restored
 /// table answers alike.
