@@ -39,17 +39,22 @@ def read_series(run_dirs):
     return rows
 
 
-def weibull_modulus(values):
-    """Least-squares slope of ln(-ln(1 - P_i)) on ln F_i, P_i = (i - 0.5)/N (as the program)."""
+def weibull_fit(values):
+    """Least-squares line of ln(-ln(1 - P_i)) on ln F_i, P_i = (i - 0.5)/N (as the program).
+
+    Returns (m, F0, ln F_i, ln(-ln(1 - P_i))) with the strengths sorted; m and F0 are NaN when
+    fewer than two distinct strengths leave the slope undefined."""
     x = sorted(values)
     n = len(x)
-    if n < 2:
-        return float("nan")
     lx = [math.log(v) for v in x]
     ly = [math.log(-math.log(1 - (i + 0.5) / n)) for i in range(n)]
     sx, sy = sum(lx), sum(ly)
     den = n * sum(v * v for v in lx) - sx * sx
-    return (n * sum(a * b for a, b in zip(lx, ly)) - sx * sy) / den if den > 0 else float("nan")
+    if n < 2 or den <= 0:
+        return float("nan"), float("nan"), lx, ly
+    m = (n * sum(a * b for a, b in zip(lx, ly)) - sx * sy) / den
+    b = (sy - m * sx) / n
+    return m, math.exp(-b / m), lx, ly
 
 
 def summary_row(label, rows):
@@ -62,7 +67,7 @@ def summary_row(label, rows):
     secs = [float(r["seconds"]) for r in rows.values()]
     return (
         f"| {label} | {len(s)} | {cells:.0f} | {statistics.mean(s):.2f} | {cv:.2f} | "
-        f"{statistics.median(s):.2f} | {min(s):.2f} | {max(s):.2f} | {weibull_modulus(s):.2f} | "
+        f"{statistics.median(s):.2f} | {min(s):.2f} | {max(s):.2f} | {weibull_fit(s)[0]:.2f} | "
         f"{never} | {unconverged} / {steps} | {min(secs):.0f}-{max(secs):.0f} |"
     )
 

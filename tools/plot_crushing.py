@@ -20,25 +20,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
 import cli_common  # noqa: E402  (tools/cli_common.py, beside this script)
+from crush_stats import weibull_fit  # noqa: E402  (the estimator of tools/crush_stats.py)
 
 
 def read_rows(path):
     with open(path, newline="") as f:
         return list(csv.DictReader(line for line in f if not line.startswith("#")))
-
-
-def weibull_fit(values):
-    """Least-squares line of ln(-ln(1-P_i)) on ln F_i, P_i = (i - 0.5)/N (as the program)."""
-    x = sorted(values)
-    n = len(x)
-    lx = [math.log(v) for v in x]
-    ly = [math.log(-math.log(1 - (i + 0.5) / n)) for i in range(n)]
-    sx, sy = sum(lx), sum(ly)
-    sxx = sum(v * v for v in lx)
-    sxy = sum(a * b for a, b in zip(lx, ly))
-    m = (n * sxy - sx * sy) / (n * sxx - sx * sx)
-    b = (sy - m * sx) / n
-    return m, math.exp(-b / m), lx, ly
 
 
 def main(run_dir, dpi):
