@@ -30,6 +30,13 @@
 // mean and largest size), and balls in either (the candidate of docs/performance.md, "The dense
 // bed": bodies moved as one rigid cluster).
 //
+// Steps written out for other solvers: export.fc2d=DIR writes the contact problem of every
+// export.every-th step (default 100) as DIR/step_<N>.dat in the FC2D format (io/fc2d_writer.hpp,
+// solver/step_problem.hpp; the first solve of the step, before any re-solve), the impulses its
+// solve starts from as DIR/step_<N>.start.txt, those it ended with as DIR/step_<N>.final.txt
+// (steps without bonds in the sweep), and one line per written step to DIR/index.csv
+// (step, contacts, sweeps, converged) once the step is done.
+//
 // Saved states, so that solvers are compared from the same flowing bed: state.save=FILE writes the
 // state after the STEPS steps; state.load=FILE starts from it instead of settling (same PRESET and
 // D_CELL; the file keeps the solver settings it was written with, and the measured steps use
@@ -40,6 +47,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <numeric>
 #include <string>
 #include <string_view>
@@ -49,6 +57,7 @@
 
 #include "cdbcm/io/atomic_file.hpp"
 #include "cdbcm/io/checkpoint.hpp"
+#include "cdbcm/io/fc2d_writer.hpp"
 #include "cdbcm/mill/mill_config.hpp"
 #include "cdbcm/mill/sample_builder.hpp"
 
@@ -178,7 +187,8 @@ int main(int argc, char** argv) {
     if (steps <= 0) throw input_error("STEPS", std::string("must be a positive integer, got ") + argv[3]);
     int subspace_interval = 0, anderson_depth = 0, sticking_steps = 0;
     long long prefetch_above_bytes = -1;  // -1: the default
-    std::string save_path, load_path;
+    std::string save_path, load_path, export_dir;
+    long export_every = 100;
     std::vector<std::string> compared;  // compare.sweeps, then "merge_sides=N" for compare.merge_sides
     for (int k = 4; k < argc; ++k) {
       const std::string arg = argv[k];
@@ -187,6 +197,12 @@ int main(int argc, char** argv) {
         c.material.d_cell = std::stod(arg);
       } else if (arg.substr(0, eq) == "state.save") {
         save_path = arg.substr(eq + 1);
+      } else if (arg.substr(0, eq) == "export.fc2d") {
+        export_dir = arg.substr(eq + 1);
+      } else if (arg.substr(0, eq) == "export.every") {
+        export_every = std::atol(arg.substr(eq + 1).c_str());
+        if (export_every < 1)
+          throw input_error("export.every", "must be at least 1, got " + arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "state.load") {
         load_path = arg.substr(eq + 1);
       } else if (arg.substr(0, eq) == "solver.subspace_interval") {
@@ -283,6 +299,8 @@ int main(int argc, char** argv) {
                          0,
                          0.0});
     }
+    std::string export_index;
+    if (!export_dir.empty()) std::filesystem::create_directories(export_dir);
     sticking_clusters clusters;
     std::vector<int> per_step;
     // At the steps that reach the cap: which of the two bounds failed, and by how much.
@@ -311,7 +329,35 @@ int main(int argc, char** argv) {
         shadow.capped += !q.solve.converged;
         shadow.solve += q.solve_seconds;
       }
+      std::size_t exported = 0;
+      std::vector<std::uint32_t> exported_rows;
+      const bool exporting = !export_dir.empty() && s % export_every == 0;
+      const std::string stem = export_dir + "/step_" + std::to_string(sim.step_count());
+      if (exporting) {
+        sim.contact_solver().on_problem = [&exported, &exported_rows, stem](const solver::step_problem& p) {
+          if (exported++ > 0) return;  // a re-solve of the same step
+          io::write_fc2d(stem + ".dat", p.problem);
+          io::write_impulses(stem + ".start.txt", p.start);
+          exported_rows = p.row;
+        };
+      }
+      const std::uint64_t step_number = sim.step_count();
       const step_report r = sim.step();
+      if (exporting) {
+        sim.contact_solver().on_problem = nullptr;
+        // The impulses the step's solve ended with, in the problem's contact order (the rows
+        // after the step are the solve's own: no reduction without bonds).
+        if (exported == 1 && r.fragments.reduced_points == 0) {
+          std::vector<laws::impulse2> final_impulses;
+          for (const std::uint32_t row : exported_rows)
+            final_impulses.push_back({sim.contacts()[row].r_t, sim.contacts()[row].r_n});
+          io::write_impulses(stem + ".final.txt", final_impulses);
+        }
+        export_index += std::to_string(step_number) + "," + std::to_string(r.solve.active_points) + "," +
+                        std::to_string(r.solve.iterations) + "," + (r.solve.converged ? "1" : "0") + "\n";
+        io::write_file_atomically(export_dir + "/index.csv",
+                                  "step,contacts,sweeps,converged\n" + export_index);
+      }
       if (r.broken_points > 0) sample.particles.update(sim);
       if (sticking_steps > 0) clusters.record(sim, sample.balls, sticking_steps);
       solve += r.solve_seconds;

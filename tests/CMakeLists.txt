@@ -65,6 +65,11 @@ if(CDBCM_BUILD_APPS)
   add_test(NAME fc2d/unreadable_file_fails
            COMMAND cdbcm-fc2d "${PROJECT_SOURCE_DIR}/tests/fuzz/regressions/invalid_huge_nc.dat")
   set_tests_properties(fc2d/unreadable_file_fails PROPERTIES WILL_FAIL TRUE LABELS fc2d)
+  add_test(NAME fc2d/start
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:cdbcm-fc2d>
+                   -DFILE=${PROJECT_SOURCE_DIR}/tests/data/fc2d/FrictionContactProblem00071.dat
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fc2d_start -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_fc2d_start.cmake")
+  set_tests_properties(fc2d/start PROPERTIES LABELS fc2d)
   add_test(NAME fc2d/help COMMAND cdbcm-fc2d --help)
   set_tests_properties(fc2d/help PROPERTIES PASS_REGULAR_EXPRESSION "Usage: cdbcm-fc2d" LABELS fc2d)
   # tools/compare_siconos.py (side by side with Siconos' NSGS, docs/performance.md) on a

@@ -4,6 +4,7 @@
 // contact), so that an independent checker can verify them.
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -36,6 +37,7 @@ struct arguments {
   std::string sweep = "forward";
   std::uint32_t sweep_block = cdbcm::solver::sweep::block_shuffled::default_block;
   std::filesystem::path solution_out;
+  std::filesystem::path start_dir;
   std::vector<std::filesystem::path> files;
 };
 
@@ -77,6 +79,10 @@ std::optional<int> parse_arguments(int argc, char** argv, arguments& a) {
   app.add_option("--solution-out,--output-dir", a.solution_out,
                  "write DIR/<name>.r.txt: 2 nc impulses, normal then tangent per contact")
       ->type_name("DIR");
+  app.add_option("--start", a.start_dir,
+                 "start each FILE from DIR/<name>.start.txt (2 nc impulses, normal then tangent per contact, "
+                 "as --solution-out writes them and cdbcm_mill_steps export.fc2d) instead of r = 0")
+      ->type_name("DIR");
   app.add_option("FILE", a.files, "FC2D problem files (Siconos' test-suite format)")
       ->default_str("")
       ->type_name("");
@@ -98,10 +104,35 @@ std::optional<int> parse_arguments(int argc, char** argv, arguments& a) {
   return std::nullopt;
 }
 
-cdbcm::solver::delassus_nlgs_result solve(const cdbcm::solver::delassus_problem& p, const arguments& a) {
+cdbcm::solver::delassus_nlgs_result solve(const cdbcm::solver::delassus_problem& p, const arguments& a,
+                                          const std::vector<cdbcm::laws::impulse2>& start) {
   using namespace cdbcm::solver;
-  return solve_delassus_nlgs(p, a.options,
-                             sweep::selectable(sweep::parse_sweep_kind(a.sweep, "--sweep"), a.sweep_block));
+  return solve_delassus_nlgs(
+      p, a.options, sweep::selectable(sweep::parse_sweep_kind(a.sweep, "--sweep"), a.sweep_block), start);
+}
+
+// The impulses of --start for a problem of nc contacts: 2 nc numbers, normal then tangent per
+// contact. Throws input_error naming the file for a missing file, a bad number or a wrong count.
+std::vector<cdbcm::laws::impulse2> read_start(const std::filesystem::path& path, std::size_t nc) {
+  std::ifstream f(path);
+  if (!f) throw cdbcm::input_error(path.string(), "cannot open the starting impulses (--start)");
+  std::vector<double> v;
+  std::string token;
+  while (f >> token) {
+    char* end = nullptr;
+    const double x = std::strtod(token.c_str(), &end);
+    if (end != token.c_str() + token.size() || !std::isfinite(x))
+      throw cdbcm::input_error(
+          path.string(), "value " + std::to_string(v.size()) + " is not a finite number: '" + token + "'");
+    v.push_back(x);
+  }
+  if (v.size() != 2 * nc)
+    throw cdbcm::input_error(
+        path.string(),
+        "has " + std::to_string(v.size()) + " values, the problem needs 2 nc = " + std::to_string(2 * nc));
+  std::vector<cdbcm::laws::impulse2> r(nc);
+  for (std::size_t c = 0; c < nc; ++c) r[c] = {v[2 * c + 1], v[2 * c]};
+  return r;
 }
 
 void write_solution(const std::filesystem::path& path, const std::vector<cdbcm::laws::impulse2>& r) {
@@ -140,10 +171,13 @@ int main(int argc, char** argv) {
   for (const auto& file : a.files) {
     try {
       const auto problem = cdbcm::io::read_fc2d(file);
+      std::vector<cdbcm::laws::impulse2> warm_start;
+      if (!a.start_dir.empty())
+        warm_start = read_start(a.start_dir / (problem.name + ".start.txt"), problem.problem.contacts());
       // Timed around the solver's construction too (its buffers and the column-major copy of
       // W), not only solve(): that is what a caller pays to go from a read problem to impulses.
       const auto start = std::chrono::steady_clock::now();
-      const auto result = solve(problem.problem, a);
+      const auto result = solve(problem.problem, a, warm_start);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::printf("%-42s %8zu %10d %12.3e %12.9f%s\n", problem.name.c_str(), problem.problem.contacts(),
                   result.iterations, result.error, seconds, result.converged ? "" : "  NOT CONVERGED");

@@ -305,6 +305,8 @@ class simulation {
 
   /// The bodies (positions and velocities may be changed between steps).
   body::body_store& bodies() { return bodies_; }
+  /// The contact solver and its work arrays (solver/contact_solver.hpp), e.g. to set on_problem.
+  auto& contact_solver() { return contact_solver_; }
   /// The bodies, read-only.
   const body::body_store& bodies() const { return bodies_; }
   /// The drum walls (rate and angle may be changed between steps).

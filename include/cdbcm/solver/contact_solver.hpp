@@ -8,6 +8,7 @@
 // only moves the impulses), so every method stops on the same criterion.
 
 #include <algorithm>
+#include <functional>
 #include <span>
 #include <string>
 
@@ -18,6 +19,7 @@
 #include "cdbcm/solver/linear_solver.hpp"
 #include "cdbcm/solver/nlgs.hpp"
 #include "cdbcm/solver/parameters.hpp"
+#include "cdbcm/solver/step_problem.hpp"
 #include "cdbcm/solver/subspace_solve.hpp"
 #include "cdbcm/solver/sweep/concepts.hpp"
 #include "cdbcm/solver/sweep/parallel_concepts.hpp"
@@ -53,6 +55,10 @@ struct contact_solver {
   subspace_workspace subspace;  ///< the subspace step's work arrays
   anderson_workspace anderson;  ///< Anderson mixing's work arrays
   Linear linear;                ///< the sparse solver and its storage
+  /// When set, called with the assembled problem of every solve before it starts
+  /// (solver/step_problem.hpp): a step written out for another solver, or studied offline. Costs
+  /// nothing when empty; laws that are not Coulomb problems (CoulombExportable) are not passed.
+  std::function<void(const step_problem&)> on_problem;
 
   /// Solves the points listed in `active` by params.method; the arguments are nlgs_solve's.
   template <laws::ContactLaw Law, sweep::SweepOrder Sweep>
@@ -61,6 +67,10 @@ struct contact_solver {
                      std::span<body::body_velocity> bodies, const Law& law, Sweep& order, double theta_h,
                      double time_step, const solver_parameters& params, double impulse_floor,
                      double velocity_floor) {
+    if constexpr (CoulombExportable<Law>) {
+      if (on_problem)
+        on_problem(assemble_step_problem<Law>(rows, states, active, bodies, law, theta_h, time_step));
+    }
     if constexpr (subspace_available<Law, Linear>) {
       if (params.method == solver_method::subspace)
         return solve_by_subspace(rows, states, status, active, bodies, law, order, theta_h, time_step, params,
