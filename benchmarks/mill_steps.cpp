@@ -185,7 +185,8 @@ int main(int argc, char** argv) {
     c.numerics.fragments = argv[2];
     const long steps = std::atol(argv[3]);
     if (steps <= 0) throw input_error("STEPS", std::string("must be a positive integer, got ") + argv[3]);
-    int subspace_interval = 0, anderson_depth = 0, sticking_steps = 0;
+    int subspace_interval = 0, anderson_depth = 0, sticking_steps = 0, focus_sweeps = 0;
+    double focus_threshold = 0;
     long long prefetch_above_bytes = -1;  // -1: the default
     std::string save_path, load_path, export_dir;
     long export_every = 100;
@@ -209,6 +210,10 @@ int main(int argc, char** argv) {
         subspace_interval = std::stoi(arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "solver.anderson_depth") {
         anderson_depth = std::stoi(arg.substr(eq + 1));
+      } else if (arg.substr(0, eq) == "solver.focus_sweeps") {
+        focus_sweeps = std::stoi(arg.substr(eq + 1));
+      } else if (arg.substr(0, eq) == "solver.focus_threshold") {
+        focus_threshold = std::stod(arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "solver.prefetch_above_bytes") {
         prefetch_above_bytes = std::stoll(arg.substr(eq + 1));
         if (prefetch_above_bytes < 0)
@@ -263,8 +268,11 @@ int main(int argc, char** argv) {
       std::printf("started from %s at t = %.4f s (step %llu)\n", load_path.c_str(), sim.time(),
                   static_cast<unsigned long long>(sim.step_count()));
     }
-    if (subspace_interval > 0 || anderson_depth > 0 || prefetch_above_bytes >= 0) {
+    if (subspace_interval > 0 || anderson_depth > 0 || prefetch_above_bytes >= 0 || focus_sweeps > 0 ||
+        focus_threshold > 0) {
       solver::solver_parameters sp = sim.parameters().solver;
+      if (focus_sweeps > 0) sp.focus_sweeps = focus_sweeps;
+      if (focus_threshold > 0) sp.focus_threshold = focus_threshold;
       if (subspace_interval > 0) sp.subspace_interval = subspace_interval;
       if (anderson_depth > 0) sp.anderson_depth = anderson_depth;
       if (prefetch_above_bytes >= 0) sp.prefetch_above_bytes = static_cast<std::size_t>(prefetch_above_bytes);
@@ -303,6 +311,8 @@ int main(int argc, char** argv) {
     if (!export_dir.empty()) std::filesystem::create_directories(export_dir);
     sticking_clusters clusters;
     std::vector<int> per_step;
+    std::vector<double> per_step_equivalents;
+    double focus_visits = 0;
     // At the steps that reach the cap: which of the two bounds failed, and by how much.
     std::vector<double> capped_mean, capped_max;
     std::printf("%s, fragments %s: %zu bodies, %zu bonds, built and settled in %.1f s\n", argv[1], argv[2],
@@ -366,6 +376,14 @@ int main(int argc, char** argv) {
       check += r.fragments.check_seconds;
       reduce += r.fragments.reduce_seconds;
       sweeps += r.solve.iterations;
+      {
+        // Sweep-equivalents: the sweeps plus the focused passes' visits over the points swept.
+        const double swept =
+            std::max(1.0, static_cast<double>(r.solve.active_points) - r.solve.parked_points);
+        const double equivalents = r.solve.iterations + static_cast<double>(r.solve.focus_visits) / swept;
+        focus_visits += static_cast<double>(r.solve.focus_visits);
+        per_step_equivalents.push_back(equivalents);
+      }
       subspace += r.solve.subspace_solves;
       per_step.push_back(r.solve.iterations);
       if ((s + 1) % 5000 == 0) {
@@ -415,6 +433,19 @@ int main(int argc, char** argv) {
         "points per step: %.0f, of them in the reduced sweep (rigid fragments) %.0f, after %.0f merged sides "
         "took out %.0f; open points parked out of the sweep %.0f, released into it %.2f\n",
         per(points), per(reduced_points), per(merged_sides), per(merged_points), per(parked), per(released));
+    if (focus_visits > 0) {
+      std::vector<double> e = per_step_equivalents;
+      std::sort(e.begin(), e.end());
+      const auto at = [&](double q) {
+        return e[std::min(e.size() - 1, static_cast<std::size_t>(q * e.size()))];
+      };
+      double mean = 0;
+      for (const double x : e) mean += x / static_cast<double>(e.size());
+      std::printf(
+          "focused passes: %.0f visits per step; sweep-equivalents per step (sweeps plus the passes' visits "
+          "over the points swept): mean %.1f, median %.1f, 99th percentile %.1f\n",
+          per(focus_visits), mean, at(0.5), at(0.99));
+    }
     if (locked > 0)
       std::printf(
           "rigid fragments per step: %.1f locked with %.0f cells; bonded points in the reduced sweep (cells "

@@ -136,7 +136,7 @@ if(CDBCM_BUILD_APPS)
                        PASS_REGULAR_EXPRESSION "nosuch\\.key: .*valid top-level keys: drum, powder, material")
   add_test(NAME mill/unknown_solver_rejected COMMAND cdbcm-mill --set numerics.solver=newton --build-only)
   set_tests_properties(mill/unknown_solver_rejected PROPERTIES LABELS mill
-                       PASS_REGULAR_EXPRESSION "numerics\\.solver.*\"nlgs\", \"subspace\" or \"anderson\", got \"newton\"")
+                       PASS_REGULAR_EXPRESSION "numerics\\.solver.*\"nlgs\", \"subspace\", \"anderson\" or \"focused\", got \"newton\"")
   add_test(NAME mill/unknown_sweep_rejected COMMAND cdbcm-mill --set numerics.sweep=random --build-only)
   set_tests_properties(mill/unknown_sweep_rejected PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "numerics\\.sweep.*\"shuffled\", \"forward\", .*got \"random\"")

@@ -225,7 +225,7 @@ TEST_CASE("numerics.sweep names one of the shipped orders") {
 
 TEST_CASE(
     "numerics.sweep = partitioned: sweep_parts in [1, 4096], sweep_threads in [0, 4096], and no anderson "
-    "mixing with it") {
+    "mixing or focused passes with it") {
   mill_config c;
   c.numerics.sweep = "partitioned";
   CHECK_NOTHROW(c.validate());
@@ -241,7 +241,12 @@ TEST_CASE(
   c.numerics.solver = "anderson";
   CHECK(field_of_error(c) == "numerics.solver");
   CHECK(contains(validation_error(c), "partitioned"));
+  c.numerics.solver = "focused";
+  CHECK(field_of_error(c) == "numerics.solver");
+  CHECK(contains(validation_error(c), "focused passes"));
   c.numerics.sweep = "shuffled_per_step";
+  CHECK_NOTHROW(c.validate());
+  c.numerics.solver = "anderson";
   CHECK_NOTHROW(c.validate());
 }
 

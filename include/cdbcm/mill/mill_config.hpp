@@ -147,7 +147,9 @@ struct numerics_config {
   /// How each step's contact problem is solved: "nlgs" (nonlinear Gauss-Seidel alone, the
   /// reference) or "subspace" (Gauss-Seidel sweeps alternated with a sparse linear solve on the
   /// branches they found; solver/subspace_solve.hpp) or "anderson" (Gauss-Seidel sweeps mixed by
-  /// Anderson acceleration over the last 5; solver/anderson_acceleration.hpp).
+  /// Anderson acceleration over the last 5; solver/anderson_acceleration.hpp) or "focused"
+  /// (Gauss-Seidel sweeps with extra passes over the points that carry the residual;
+  /// solver/focused_passes.hpp).
   std::string solver = "nlgs";
   /// The order in which Gauss-Seidel visits the points in each sweep, one of
   /// solver::sweep::sweep_kind_names (solver/sweep/selectable.hpp): "shuffled" (the paper-run
@@ -444,9 +446,11 @@ inline void mill_config::validate() const {
   if (numerics.fragments != "cells" && numerics.fragments != "rigid")
     throw input_error("numerics.fragments",
                       "must be \"cells\" or \"rigid\", got \"" + numerics.fragments + "\"");
-  if (numerics.solver != "nlgs" && numerics.solver != "subspace" && numerics.solver != "anderson")
-    throw input_error("numerics.solver",
-                      "must be \"nlgs\", \"subspace\" or \"anderson\", got \"" + numerics.solver + "\"");
+  if (numerics.solver != "nlgs" && numerics.solver != "subspace" && numerics.solver != "anderson" &&
+      numerics.solver != "focused")
+    throw input_error(
+        "numerics.solver",
+        "must be \"nlgs\", \"subspace\", \"anderson\" or \"focused\", got \"" + numerics.solver + "\"");
   const auto sweep_kind = solver::sweep::parse_sweep_kind(numerics.sweep, "numerics.sweep");
   detail::check_int("numerics.sweep_block", numerics.sweep_block, 1, 1000000000);
   detail::check_int("numerics.sweep_parts", numerics.sweep_parts, 1, 4096);
@@ -459,6 +463,11 @@ inline void mill_config::validate() const {
     throw input_error("numerics.solver",
                       "anderson mixes whole sweeps of one serial order and numerics.sweep = \"partitioned\" "
                       "is a parallel one: use \"nlgs\" or \"subspace\" with it, or a serial sweep");
+  if (sweep_kind == solver::sweep::sweep_kind::partitioned && numerics.solver == "focused")
+    throw input_error(
+        "numerics.solver",
+        "focused passes follow the sweeps of one serial order and numerics.sweep = \"partitioned\" "
+        "is a parallel one: use \"nlgs\" or \"subspace\" with it, or a serial sweep");
 
   detail::check_int("output.samples", output.samples, 1, 1000000000);
   check_non_negative("output.vtk_interval", output.vtk_interval, "s");

@@ -110,6 +110,7 @@ inline simulation_parameters run_parameters(const mill_config& c) {
   p.solver.park_open = c.numerics.park_open != 0;
   p.solver.method = c.numerics.solver == "subspace"   ? solver::solver_method::subspace
                     : c.numerics.solver == "anderson" ? solver::solver_method::anderson
+                    : c.numerics.solver == "focused"  ? solver::solver_method::focused
                                                       : solver::solver_method::nlgs;
   return p;
 }

@@ -2,10 +2,11 @@
 // The step's contact solve by the method the parameters name (solver_parameters::method):
 // nonlinear Gauss-Seidel alone (solver/nlgs.hpp); bursts of subspace_interval Gauss-Seidel
 // sweeps each followed, while the tolerance is not met, by one subspace step
-// (solver/subspace_solve.hpp); or Gauss-Seidel sweeps in one order per step mixed by Anderson
-// acceleration (solver/anderson_acceleration.hpp). Sweeps are counted against max_iterations, and
-// convergence is always decided by Gauss-Seidel's own test on a sweep (a subspace or mixing step
-// only moves the impulses), so every method stops on the same criterion.
+// (solver/subspace_solve.hpp); Gauss-Seidel sweeps in one order per step mixed by Anderson
+// acceleration (solver/anderson_acceleration.hpp); or Gauss-Seidel sweeps with focused passes over
+// the points that carry the residual (solver/focused_passes.hpp). Sweeps are counted against max_iterations,
+// and convergence is always decided by Gauss-Seidel's own test on a sweep (a subspace or mixing step only
+// moves the impulses), so every method stops on the same criterion.
 
 #include <algorithm>
 #include <functional>
@@ -16,6 +17,7 @@
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/laws/local_branch.hpp"
 #include "cdbcm/solver/anderson_acceleration.hpp"
+#include "cdbcm/solver/focused_passes.hpp"
 #include "cdbcm/solver/linear_solver.hpp"
 #include "cdbcm/solver/nlgs.hpp"
 #include "cdbcm/solver/parameters.hpp"
@@ -45,6 +47,11 @@ void require_method_available(const solver_parameters& params, const Sweep& orde
     throw input_error("solver.method",
                       "anderson mixes whole sweeps of one serial order; this sweep order is a parallel one "
                       "(solver/sweep/partitioned.hpp): use nlgs with it");
+  if (params.method == solver_method::focused && sweep::sweeps_in_parts(order))
+    throw input_error(
+        "solver.method",
+        "focused passes follow the sweeps of one serial order; this sweep order is a parallel one "
+        "(solver/sweep/partitioned.hpp): use nlgs with it");
 }
 
 /// The solver's state between steps: Gauss-Seidel's work arrays, the subspace step's and the
@@ -54,6 +61,7 @@ struct contact_solver {
   nlgs_workspace nlgs;  ///< Gauss-Seidel's work arrays (checkpointed: the order, the settled velocities)
   subspace_workspace subspace;  ///< the subspace step's work arrays
   anderson_workspace anderson;  ///< Anderson mixing's work arrays
+  focus_workspace focus;        ///< the focused passes' work arrays
   Linear linear;                ///< the sparse solver and its storage
   /// When set, called with the assembled problem of every solve before it starts
   /// (solver/step_problem.hpp): a step written out for another solver, or studied offline. Costs
@@ -80,6 +88,9 @@ struct contact_solver {
     if (params.method == solver_method::anderson)
       return anderson_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h, time_step,
                                         params, impulse_floor, velocity_floor, nlgs, anderson);
+    if (params.method == solver_method::focused)
+      return focused_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h, time_step,
+                                       params, impulse_floor, velocity_floor, nlgs, focus);
     return nlgs_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h, time_step,
                                   params, impulse_floor, velocity_floor, nlgs);
   }

@@ -118,6 +118,9 @@ struct nlgs_pass {
   laws::velocity2* settled;
   double theta_h, time_step, relax;
   bool by_velocity;
+  /// Where a measured sweep of the velocity norm stores each point's |dU|^2 (indexed like rows), or
+  /// nothing (nullptr): the focused passes' choice of points (solver/focused_passes.hpp).
+  double* point_change = nullptr;
 
   /// Visits the points of `sequence` in turn. With Prefetch, each visit first hints the memory of
   /// the visits ahead (prefetch_rows_ahead): the same loads and arithmetic, hence the same bits.
@@ -150,6 +153,7 @@ struct nlgs_pass {
         const double du2 = (u.t - last.t) * (u.t - last.t) + (u.n - last.n) * (u.n - last.n);
         sum_change += du2;
         max_change = std::max(max_change, du2);
+        if (point_change != nullptr) point_change[a] = du2;
         const double wr_t = c.w_tt * s.r.t + c.w_tn * s.r.n, wr_n = c.w_tn * s.r.t + c.w_nn * s.r.n;
         sum_impulse += wr_t * wr_t + wr_n * wr_n;
       }
@@ -236,10 +240,14 @@ struct nlgs_workspace {
   std::vector<detail::line_velocity> lines;   ///< the velocities, one per cache line, for a parallel sweep
   open_parking parking;                       ///< the open points held out of the sweep
   std::vector<std::uint32_t> released;        ///< parked points released during a parallel solve
+  std::vector<double> point_change;  ///< |dU|^2 per point of the last measured sweep (hooks that ask)
 };
 
 /// What a solver built on nlgs_solve's serial sweeps does around each sweep; this default does
-/// nothing (plain Gauss-Seidel). Anderson mixing (solver/anderson_acceleration.hpp) is another.
+/// nothing (plain Gauss-Seidel). Anderson mixing (solver/anderson_acceleration.hpp) and the
+/// focused passes (solver/focused_passes.hpp) are others. A hooks type with a member
+/// `static constexpr bool wants_point_changes = true` gets work.point_change filled by every
+/// measured sweep of the velocity norm.
 struct plain_sweeps {
   /// Whether the sweep order is arranged before every sweep (true) or before the first only.
   static constexpr bool arrange_every_sweep = true;
@@ -269,9 +277,17 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
   const bool by_velocity = params.norm == convergence_norm::velocity_change;
   if (by_velocity) work.settled.resize(rows.size());
   const double n_active = static_cast<double>(active.size());
-  const detail::nlgs_pass<Law> pass{
-      rows,       states, status, bodies, law, work.settled.data(), theta_h, time_step, params.relaxation,
-      by_velocity};
+  double* point_change = nullptr;
+  if constexpr (requires { hooks_type::wants_point_changes; }) {
+    if (hooks_type::wants_point_changes && by_velocity) {
+      work.point_change.assign(rows.size(), 0.0);
+      point_change = work.point_change.data();
+    }
+  }
+  const detail::nlgs_pass<Law> pass{rows,        states,      status,
+                                    bodies,      law,         work.settled.data(),
+                                    theta_h,     time_step,   params.relaxation,
+                                    by_velocity, point_change};
   // Which sweeps measure the residual: the velocity norm compares a point's velocity at this
   // visit with the one it settled at in the previous sweep, so that sweep must record it.
   const auto checked = [&](int sweep) {
@@ -339,10 +355,10 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
       for (std::size_t b = 0; b < bodies.size(); ++b)
         static_cast<body::body_velocity&>(work.lines[b]) = bodies[b];
       const std::span<const detail::line_velocity> lines_read(work.lines);
-      const detail::nlgs_pass<Law, detail::line_velocity> lined{rows,       states,    status,
-                                                                work.lines, law,       work.settled.data(),
-                                                                theta_h,    time_step, params.relaxation,
-                                                                by_velocity};
+      const detail::nlgs_pass<Law, detail::line_velocity> lined{rows,        states,    status,
+                                                                work.lines,  law,       work.settled.data(),
+                                                                theta_h,     time_step, params.relaxation,
+                                                                by_velocity, nullptr};
       const bool far_rows = detail::rows_outgrow_caches(rows, params);
       const int available = std::max(1, std::min(static_cast<int>(parts), detail::max_threads()));
       // Segments of about parallel_segment_visits visits, each with the thread count the order's

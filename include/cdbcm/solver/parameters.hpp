@@ -37,6 +37,9 @@ enum class solver_method : std::uint8_t {
   /// Gauss-Seidel sweeps mixed by Anderson acceleration over the last anderson_depth sweeps
   /// (solver/anderson_acceleration.hpp): aimed at the smooth, bed-wide part of the error.
   anderson,
+  /// Gauss-Seidel sweeps, and after every checked sweep focus_sweeps more passes over the points
+  /// that carry the residual and their neighbours (solver/focused_passes.hpp).
+  focused,
 };
 
 /// Convergence of nonlinear Gauss-Seidel. The max test catches a newly created, under-resolved
@@ -52,6 +55,10 @@ struct solver_parameters {
   solver_method method = solver_method::nlgs;  ///< Gauss-Seidel alone, or with subspace solves
   int subspace_interval = 10;                  ///< sweeps between two subspace solves (method subspace), >= 1
   int anderson_depth = 5;                      ///< sweeps mixed by method anderson, >= 1
+  /// Method focused: a point joins the passes when its |dU|^2 in a checked sweep is at least this
+  /// fraction of the largest (dimensionless, in (0, 1]).
+  double focus_threshold = 0.01;
+  int focus_sweeps = 100;  ///< method focused: most passes over the chosen points after a checked sweep, >= 1
   /// Whether open points with no impulse that are not closing are held out of a serial sweep and
   /// checked at every checked sweep instead (solver/open_parking.hpp; exact: a parked point the law
   /// asks an impulse of rejoins the sweep). With a parallel sweep order the parts are cut from the
@@ -74,6 +81,8 @@ struct solver_parameters {
     require_in_range("solver.relaxation", relaxation, 1e-6, 1.0);
     require_in_range("solver.subspace_interval", subspace_interval, 1, 1e9);
     require_in_range("solver.anderson_depth", anderson_depth, 1, 64);
+    require_in_range("solver.focus_threshold", focus_threshold, 1e-12, 1.0);
+    require_in_range("solver.focus_sweeps", focus_sweeps, 1, 1e6);
   }
 };
 
@@ -88,6 +97,7 @@ struct solve_report {
   int subspace_solves = 0;            ///< sparse linear solves done (method subspace)
   std::uint32_t parked_points = 0;    ///< open points held out of the sweep at its end (park_open)
   std::uint32_t released_points = 0;  ///< parked points the law asked an impulse of, swept since
+  std::uint64_t focus_visits = 0;  ///< point visits of the focused passes (method focused), beyond the sweeps
 };
 
 }  // namespace cdbcm::solver

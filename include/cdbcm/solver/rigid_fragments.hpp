@@ -278,6 +278,7 @@ class rigid_fragments {
         total.max_change = r.max_change;
         total.parked_points = r.parked_points;
         total.released_points += r.released_points;
+        total.focus_visits += r.focus_visits;
         break;
       }
       merge_sides(s, law, order, time_step, velocity_floor, report);
@@ -295,6 +296,7 @@ class rigid_fragments {
       total.max_change = r.max_change;
       total.parked_points = r.parked_points;
       total.released_points += r.released_points;
+      total.focus_visits += r.focus_visits;
       const auto t2 = clock::now();
       write_back(s, bodies);
       const auto t3 = clock::now();

@@ -311,19 +311,26 @@ TEST_SUITE("solver/sweep/partitioned") {
     }
   }
 
-  TEST_CASE("anderson mixing refuses the run-time partitioned order, naming solver.method, before any step") {
+  TEST_CASE(
+      "anderson mixing and focused passes refuse the run-time partitioned order, naming solver.method, "
+      "before "
+      "any step") {
     using cdbcm::solver::sweep::selectable;
     using cdbcm::solver::sweep::sweep_kind;
-    auto sim = make_wall<selectable_config>(selectable(sweep_kind::shuffled), 4, 3);
-    auto anderson = sim.parameters().solver;
-    anderson.method = cdbcm::solver::solver_method::anderson;
-    sim.set_solver_parameters(anderson);  // a serial order: accepted
-    CHECK_THROWS_WITH_AS(sim.set_sweep_order(selectable(sweep_kind::partitioned)),
-                         doctest::Contains("solver.method"), cdbcm::input_error);
-    CHECK(sim.sweep_order().kind() == sweep_kind::shuffled);  // the refused order did not land
-    CHECK_THROWS_WITH_AS((make_wall<selectable_config>(selectable(sweep_kind::partitioned), 4, 3)
-                              .set_solver_parameters(anderson)),
-                         doctest::Contains("solver.method"), cdbcm::input_error);
+    for (const auto method :
+         {cdbcm::solver::solver_method::anderson, cdbcm::solver::solver_method::focused}) {
+      CAPTURE(static_cast<int>(method));
+      auto sim = make_wall<selectable_config>(selectable(sweep_kind::shuffled), 4, 3);
+      auto serial_only = sim.parameters().solver;
+      serial_only.method = method;
+      sim.set_solver_parameters(serial_only);  // a serial order: accepted
+      CHECK_THROWS_WITH_AS(sim.set_sweep_order(selectable(sweep_kind::partitioned)),
+                           doctest::Contains("solver.method"), cdbcm::input_error);
+      CHECK(sim.sweep_order().kind() == sweep_kind::shuffled);  // the refused order did not land
+      CHECK_THROWS_WITH_AS((make_wall<selectable_config>(selectable(sweep_kind::partitioned), 4, 3)
+                                .set_solver_parameters(serial_only)),
+                           doctest::Contains("solver.method"), cdbcm::input_error);
+    }
   }
 
 #if defined(_OPENMP)

@@ -1,0 +1,202 @@
+#pragma once
+// Focused passes: Gauss-Seidel sweeps over all points, and after every checked sweep extra passes
+// over the few points that carry the residual (docs/theory.md, "Focused passes";
+// docs/performance.md, "The dense bed").
+//
+// On the mill's dense bed the error that Gauss-Seidel leaves is not spread over the bed: it sits in
+// chains, a 15 mm ball driving light pentagons into each other and into the drum wall, whose
+// impulses grow by a constant amount per sweep, a fraction of about m/M of the ball's momentum.
+// Each sweep spends nearly all its visits on points that have already converged. After a checked
+// sweep (at most one in sweeps_between = 5 sweeps), which measures every point's velocity change
+// |dU|^2, the quantity of the convergence test, the points with
+//     |dU_a|^2 >= focus_threshold * max_b |dU_b|^2
+// and every point that shares a movable body with one of them (so that a chain's neighbours move
+// with it; walls and drums do not join) are swept focus_sweeps more times, in storage order, before
+// the next full sweep. The passes are Gauss-Seidel visits like the others (the same local solves,
+// the same law), so a converged solution is the same problem's solution; only where the work goes
+// changes. Convergence is still decided by a full checked sweep.
+//
+// Measured on 40 steps of the flowing bed written out as FC2D problems (one pass of residuals per
+// selection counted as a sweep): 1 150-1 190 sweep-equivalents per step on average to the
+// natural-map error 1e-6 against 3 542 for plain forward sweeps.
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "cdbcm/laws/concepts.hpp"
+#include "cdbcm/solver/contact_row.hpp"
+#include "cdbcm/solver/nlgs.hpp"
+#include "cdbcm/solver/parameters.hpp"
+#include "cdbcm/solver/sweep/concepts.hpp"
+
+namespace cdbcm::solver {
+
+/// Work arrays of the focused passes, kept between steps.
+struct focus_workspace {
+  std::vector<std::uint32_t> hot;         ///< the points of the current passes
+  std::vector<std::uint32_t> body_start;  ///< CSR offsets of the swept points by movable body
+  std::vector<std::uint32_t> body_point;  ///< the swept points of each body
+  std::vector<std::uint8_t> chosen;       ///< per row: already in `hot`
+  std::uint64_t visits = 0;               ///< visits of the passes in the current solve
+  std::uint32_t passes = 0;               ///< selections made in the current solve
+};
+
+namespace detail {
+
+/// nlgs_solve's hooks for the focused passes (the file comment).
+template <class Law>
+class focused_passes {
+ public:
+  /// The sweep order is drawn as the reference's.
+  static constexpr bool arrange_every_sweep = true;
+  /// nlgs_solve fills work.point_change on every measured sweep.
+  static constexpr bool wants_point_changes = true;
+
+  focused_passes(std::span<contact_row> rows, std::span<const typename Law::point_state> states,
+                 std::span<laws::contact_status> status, std::span<body::body_velocity> bodies,
+                 const Law& law, double theta_h, double time_step, const solver_parameters& params,
+                 nlgs_workspace& work, focus_workspace& focus)
+      : rows_(rows),
+        bodies_(bodies),
+        params_(params),
+        work_(work),
+        focus_(focus),
+        pass_{rows,
+              states,
+              status,
+              bodies,
+              law,
+              work.settled.data(),
+              theta_h,
+              time_step,
+              params.relaxation,
+              params.norm == convergence_norm::velocity_change,
+              nullptr} {
+    focus_.visits = 0;
+    focus_.passes = 0;
+  }
+
+  void before_sweep(int /*sweep*/) {}
+
+  /// Full sweeps at least between two selections: with a check after every sweep (check_every = 1)
+  /// the passes would otherwise follow every sweep and cost ten sweeps each.
+  static constexpr int sweeps_between = 5;
+  /// Passes between two measures of the chosen points.
+  static constexpr int group_passes = 5;
+
+  /// After a checked sweep that did not converge, sweeps_between sweeps or more after the previous
+  /// selection: choose the points and sweep them.
+  void after_sweep(int sweep) {
+    const bool measured =
+        sweep > 0 && (sweep + 1) >= params_.min_iterations && ((sweep + 1) % params_.check_every == 0);
+    if (!measured || sweep - last_ < sweeps_between || params_.norm != convergence_norm::velocity_change ||
+        work_.point_change.size() != rows_.size())
+      return;
+    last_ = sweep;
+    const std::span<const std::uint32_t> swept(work_.order);
+    double largest = 0;
+    for (const std::uint32_t a : swept) largest = std::max(largest, work_.point_change[a]);
+    if (!(largest > 0)) return;
+    const double bound = params_.focus_threshold * largest;
+    index_bodies(swept);
+    focus_.chosen.assign(rows_.size(), 0);
+    focus_.hot.clear();
+    for (const std::uint32_t a : swept)
+      if (work_.point_change[a] >= bound) add(a);
+    const std::size_t seeds = focus_.hot.size();
+    for (std::size_t k = 0; k < seeds; ++k) {
+      const contact_row& c = rows_[focus_.hot[k]];
+      for (const body::body_index b : {c.i, c.j})
+        if (movable(b))
+          for (std::uint32_t p = focus_.body_start[b]; p < focus_.body_start[b + 1]; ++p)
+            add(focus_.body_point[p]);
+    }
+    std::sort(focus_.hot.begin(), focus_.hot.end());
+    const std::span<const std::uint32_t> hot(focus_.hot);
+    // In groups of group_passes: the group's last pass measures the chosen points' |dU|^2 (the pass
+    // before it records their velocities), and the passes stop once the largest has fallen below
+    // the bound that chose them: the chosen points are then no further from convergence than the
+    // points left out were. The last pass records the velocities the next
+    // checked sweep compares with when that is the next sweep (check_every = 1), as a full sweep
+    // before a checked one does.
+    const bool record_last = params_.check_every == 1;
+    int done = 0;
+    while (done < params_.focus_sweeps) {
+      const int group = std::min(group_passes, params_.focus_sweeps - done);
+      sweep_sums sums;
+      for (int k = 0; k < group; ++k) {
+        const bool last = k + 1 == group;
+        const bool measure = last && group >= 2;
+        const bool record = (k + 2 == group) || (last && record_last);
+        sums = pass_.template run<false>(hot, measure, record);
+      }
+      done += group;
+      if (group >= 2 && sums.max_change < bound) break;
+    }
+    focus_.visits += static_cast<std::uint64_t>(done) * hot.size();
+    ++focus_.passes;
+  }
+
+ private:
+  bool movable(body::body_index b) const { return bodies_[b].inv_mass != 0 || bodies_[b].inv_inertia != 0; }
+
+  void add(std::uint32_t a) {
+    if (focus_.chosen[a]) return;
+    focus_.chosen[a] = 1;
+    focus_.hot.push_back(a);
+  }
+
+  // The swept points of each movable body (counting sort).
+  void index_bodies(std::span<const std::uint32_t> swept) {
+    focus_.body_start.assign(bodies_.size() + 1, 0);
+    for (const std::uint32_t a : swept) {
+      const contact_row& c = rows_[a];
+      if (movable(c.i)) ++focus_.body_start[c.i + 1];
+      if (c.j != c.i && movable(c.j)) ++focus_.body_start[c.j + 1];
+    }
+    for (std::size_t b = 0; b < bodies_.size(); ++b) focus_.body_start[b + 1] += focus_.body_start[b];
+    focus_.body_point.resize(focus_.body_start.back());
+    std::vector<std::uint32_t>& fill = focus_.hot;  // reused as the cursors, cleared by the caller
+    fill.assign(focus_.body_start.begin(), focus_.body_start.end() - 1);
+    for (const std::uint32_t a : swept) {
+      const contact_row& c = rows_[a];
+      if (movable(c.i)) focus_.body_point[fill[c.i]++] = a;
+      if (c.j != c.i && movable(c.j)) focus_.body_point[fill[c.j]++] = a;
+    }
+  }
+
+  std::span<contact_row> rows_;
+  std::span<body::body_velocity> bodies_;
+  const solver_parameters& params_;
+  nlgs_workspace& work_;
+  focus_workspace& focus_;
+  nlgs_pass<Law> pass_;
+  int last_ = -sweeps_between;  // the sweep after which the last selection was made
+};
+
+}  // namespace detail
+
+/// nlgs_solve with focused passes after every checked sweep (the file comment). Serial sweep
+/// orders only (require_method_available refuses a parallel one before any step), and the
+/// velocity norm only (params.norm; the impulse norm measures no per-point velocity change, so
+/// that solve is plain Gauss-Seidel). report.focus_visits counts the passes' visits.
+template <laws::ContactLaw Law, sweep::SweepOrder Sweep>
+solve_report focused_solve(std::span<contact_row> rows, std::span<const typename Law::point_state> states,
+                           std::span<laws::contact_status> status, std::span<const std::uint32_t> active,
+                           std::span<body::body_velocity> bodies, const Law& law, Sweep& order,
+                           double theta_h, double time_step, const solver_parameters& params,
+                           double impulse_floor, double velocity_floor, nlgs_workspace& work,
+                           focus_workspace& focus) {
+  if (params.norm == convergence_norm::velocity_change) work.settled.resize(rows.size());
+  solve_report r =
+      nlgs_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h, time_step, params,
+                             impulse_floor, velocity_floor, work,
+                             detail::focused_passes<Law>(rows, states, status, bodies, law, theta_h,
+                                                         time_step, params, work, focus));
+  r.focus_visits = focus.visits;
+  return r;
+}
+
+}  // namespace cdbcm::solver

@@ -1,0 +1,91 @@
+// Focused passes (solver/focused_passes.hpp): Gauss-Seidel sweeps plus extra passes over the points
+// that carry the residual.
+#include <doctest/doctest.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "cdbcm/error.hpp"
+#include "cdbcm/simulation.hpp"
+#include "cdbcm/solver/natural_map_error.hpp"
+#include "physics_support.hpp"
+
+using namespace cdbcm;
+
+namespace {
+/// Thirty 1 cm squares side by side on the ground, and apart from them a column of six squares
+/// under a block 1000 times denser: the residual of Gauss-Seidel sits in the column (the heavy
+/// block's weight passed down one interface per sweep), the row converges at once.
+simulation<> row_and_heavy_column(solver::solver_method method) {
+  auto params = testing::analytic_parameters(1e-3);
+  params.solver.tolerance = 1e-5;
+  params.solver.max_iterations = 100000;
+  params.solver.check_every = 5;
+  params.solver.method = method;
+  simulation<> sim(params);
+  sim.add_plane(body::plane_wall{{0, 0}, {0, 1}, {0, 0}});
+  const double a = 0.01;
+  for (int k = 0; k < 30; ++k) sim.add_body(testing::rectangle(a, a, {(k + 0.5) * 1.02 * a, 0.5 * a}), 2030);
+  for (int k = 0; k < 7; ++k)
+    sim.add_body(testing::rectangle(a, a, {-0.05, (k + 0.5) * a}), k == 6 ? 2.03e6 : 2030);
+  return sim;
+}
+
+/// Point visits of a solve: the full sweeps over the points swept, plus the focused passes.
+double visits(const solver::solve_report& r) {
+  return static_cast<double>(r.iterations) * (r.active_points - r.parked_points) +
+         static_cast<double>(r.focus_visits);
+}
+}  // namespace
+
+TEST_SUITE("solver/focused") {
+  TEST_CASE(
+      "a heavy column beside a resting row: the same problem solved as well in a fraction of the visits") {
+    auto reference = row_and_heavy_column(solver::solver_method::nlgs);
+    auto focused = row_and_heavy_column(solver::solver_method::focused);
+    std::vector<solver::step_problem> problems;
+    const auto keep = [&problems](const solver::step_problem& p) { problems.push_back(p); };
+    reference.contact_solver().on_problem = keep;
+    focused.contact_solver().on_problem = keep;
+    const step_report gs = reference.step();
+    const step_report fo = focused.step();
+    REQUIRE(problems.size() == 2);
+    REQUIRE(gs.solve.converged);
+    REQUIRE(fo.solve.converged);
+    CHECK(gs.solve.focus_visits == 0);
+    CHECK(fo.solve.focus_visits > 0);
+    // Both solved the same problem (the same start, the same detection).
+    const solver::delassus_problem& p = problems[0].problem;
+    REQUIRE(problems[1].problem.contacts() == p.contacts());
+    for (std::size_t c = 0; c < p.contacts(); ++c) CHECK(problems[1].problem.q[c].n == p.q[c].n);
+    const auto error_of = [&](const simulation<>& sim) {
+      std::vector<laws::impulse2> r(p.contacts());
+      for (std::size_t k = 0; k < r.size(); ++k)
+        r[k] = {sim.contacts()[problems[0].row[k]].r_t, sim.contacts()[problems[0].row[k]].r_n};
+      return solver::natural_map_error(p, r);
+    };
+    const double e_gs = error_of(reference), e_fo = error_of(focused);
+    MESSAGE("visits: nlgs " << visits(gs.solve) << " in " << gs.solve.iterations << " sweeps, focused "
+                            << visits(fo.solve) << " in " << fo.solve.iterations << " sweeps and "
+                            << fo.solve.focus_visits << " pass visits; natural-map error " << e_gs << " and "
+                            << e_fo);
+    // Measured: 1.71e6 against 3.60e5 visits (23 070 sweeps against 1 685 and 235 000 pass visits):
+    // the column is 14 of the 74 points, and the passes go to it alone.
+    CHECK(visits(fo.solve) < 0.3 * visits(gs.solve));
+    // The same stopping test leaves errors of the same size on the same problem: measured 0.0090
+    // and 0.0089 relative to |q| (the velocity test at 1e-5, with the light points' W R as its
+    // scale, is loose on the heavy block).
+    CHECK(e_fo < 1.5 * e_gs);
+    CHECK(e_gs < 1.5 * e_fo);
+  }
+
+  TEST_CASE("focused passes need a serial sweep order and valid settings, named by field") {
+    auto params = testing::analytic_parameters(1e-3);
+    params.solver.method = solver::solver_method::focused;
+    params.solver.focus_sweeps = 0;
+    CHECK_THROWS_WITH_AS(simulation<>{params}, doctest::Contains("solver.focus_sweeps"), input_error);
+    params.solver.focus_sweeps = 50;
+    params.solver.focus_threshold = 2;
+    CHECK_THROWS_WITH_AS(simulation<>{params}, doctest::Contains("solver.focus_threshold"), input_error);
+  }
+}
