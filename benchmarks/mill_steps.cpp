@@ -37,12 +37,18 @@
 // (steps without bonds in the sweep), and one line per written step to DIR/index.csv
 // (step, contacts, sweeps, converged) once the step is done.
 //
+// The charge over the run, to compare solvers on physics: the mean kinetic energy of the bodies,
+// the drum's mean power (its work on the charge over the simulated time) and the mean angle of
+// the charge's centre of mass about the drum axis, from straight below (its side tells the sense
+// of rotation; its size is the bed's inclination, a proxy of the free-surface angle).
+//
 // Saved states, so that solvers are compared from the same flowing bed: state.save=FILE writes the
 // state after the STEPS steps; state.load=FILE starts from it instead of settling (same PRESET and
 // D_CELL; the file keeps the solver settings it was written with, and the measured steps use
 // this command's).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -312,6 +318,7 @@ int main(int argc, char** argv) {
     sticking_clusters clusters;
     std::vector<int> per_step;
     std::vector<double> per_step_equivalents;
+    double kinetic_sum = 0, drum_work = 0, com_angle_sum = 0;
     double focus_visits = 0;
     // At the steps that reach the cap: which of the two bounds failed, and by how much.
     std::vector<double> capped_mean, capped_max;
@@ -369,6 +376,20 @@ int main(int argc, char** argv) {
                                   "step,contacts,sweeps,converged\n" + export_index);
       }
       if (r.broken_points > 0) sample.particles.update(sim);
+      {
+        // Bulk measures of the charge (file comment): kinetic energy, the drum's work, and the
+        // angle of the centre of mass about the drum's axis (the origin), from straight below.
+        kinetic_sum += sim.kinetic_energy();
+        drum_work += r.wall_work;
+        double m = 0, mx = 0, my = 0;
+        for (body::body_index b = 0; b < sim.bodies().size(); ++b) {
+          if (!sim.bodies().is_dynamic(b)) continue;
+          m += sim.bodies().mass(b);
+          mx += sim.bodies().mass(b) * sim.bodies().position(b).x();
+          my += sim.bodies().mass(b) * sim.bodies().position(b).y();
+        }
+        if (m > 0) com_angle_sum += std::atan2(mx / m, -my / m) * 180 / 3.14159265358979323846;
+      }
       if (sticking_steps > 0) clusters.record(sim, sample.balls, sticking_steps);
       solve += r.solve_seconds;
       detection += r.detection_seconds;
@@ -433,6 +454,11 @@ int main(int argc, char** argv) {
         "points per step: %.0f, of them in the reduced sweep (rigid fragments) %.0f, after %.0f merged sides "
         "took out %.0f; open points parked out of the sweep %.0f, released into it %.2f\n",
         per(points), per(reduced_points), per(merged_sides), per(merged_points), per(parked), per(released));
+    std::printf(
+        "charge over the run: kinetic energy %.6g J/m (mean of the steps), drum power %.6g W/m, centre of "
+        "mass at %.3f degrees from straight below the axis\n",
+        per(kinetic_sum), drum_work / (static_cast<double>(steps) * sim.parameters().time_step),
+        per(com_angle_sum));
     if (focus_visits > 0) {
       std::vector<double> e = per_step_equivalents;
       std::sort(e.begin(), e.end());

@@ -3,6 +3,7 @@
 // With --solution-out it writes the impulses in the files' own order (normal then tangent per
 // contact), so that an independent checker can verify them.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -68,6 +69,16 @@ std::optional<int> parse_arguments(int argc, char** argv, arguments& a) {
   app.add_option("--sweep", a.sweep, "contact order in each sweep (the random ones: fixed seed)")
       ->type_name("shuffled|forward|alternating|block_shuffled|shuffled_per_step")
       ->check(CLI::IsMember({"shuffled", "forward", "alternating", "block_shuffled", "shuffled_per_step"}));
+  app.add_option(
+         "--focus-sweeps", a.options.focus_sweeps,
+         "after every fifth sweep, at most this many passes over the contacts that carry the residual "
+         "and their neighbours (0: sweeps only; docs/theory.md, \"Focused passes\")")
+      ->check(CLI::Range(0, 1'000'000));
+  app.add_option(
+         "--focus-threshold", a.options.focus_threshold,
+         "the passes take the contacts whose local natural-map error squared is at least this fraction "
+         "of the largest, in (0, 1]")
+      ->check(CLI::Range(1e-12, 1.0));
   app.add_option("--sweep-block", a.sweep_block, "contacts per block of --sweep block_shuffled")
       ->check(CLI::Range(1, 1'000'000'000));
   std::string update =
@@ -179,8 +190,15 @@ int main(int argc, char** argv) {
       const auto start = std::chrono::steady_clock::now();
       const auto result = solve(problem.problem, a, warm_start);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::printf("%-42s %8zu %10d %12.3e %12.9f%s\n", problem.name.c_str(), problem.problem.contacts(),
+      std::printf("%-42s %8zu %10d %12.3e %12.9f%s", problem.name.c_str(), problem.problem.contacts(),
                   result.iterations, result.error, seconds, result.converged ? "" : "  NOT CONVERGED");
+      if (a.options.focus_sweeps > 0)
+        std::printf("  focused passes: %llu visits, %.1f sweep-equivalents in all",
+                    static_cast<unsigned long long>(result.focus_visits),
+                    result.iterations +
+                        static_cast<double>(result.focus_visits) /
+                            static_cast<double>(std::max<std::size_t>(1, problem.problem.contacts())));
+      std::printf("\n");
       std::fflush(stdout);
       if (!result.converged) {
         ++failures;

@@ -240,6 +240,40 @@ TEST_SUITE("solver/delassus_nlgs") {
     CHECK(result.error == doctest::Approx(natural_map_error(f.problem, result.r)).epsilon(1e-12));
   }
 
+  TEST_CASE("focused passes: every FC2D file reaches 1e-5, the granular flow in a fraction of the sweeps") {
+    delassus_nlgs_options o;
+    o.focus_sweeps = 100;
+    for (const char* name : suite) {
+      CAPTURE(name);
+      const auto f = cdbcm::io::read_fc2d(data_dir / (std::string(name) + ".dat"));
+      const auto result = solve_delassus_nlgs(f.problem, o, sweep::forward{});
+      CHECK(result.converged);
+      CHECK(natural_map_error(f.problem, result.r) <= 1e-5);
+    }
+    // The 2020-contact flow: measured 73 sweeps and 195 100 pass visits (170 sweep-equivalents)
+    // against 806 sweeps in storage order without the passes.
+    const auto flow = cdbcm::io::read_fc2d(data_dir / "fc2d_granularflowonwall_02020_00213.dat");
+    const auto plain = solve_delassus_nlgs(flow.problem, {}, sweep::forward{});
+    const auto focused = solve_delassus_nlgs(flow.problem, o, sweep::forward{});
+    REQUIRE(plain.converged);
+    REQUIRE(focused.converged);
+    CHECK(plain.focus_visits == 0);
+    const double equivalents = focused.iterations + static_cast<double>(focused.focus_visits) / 2020.0;
+    CHECK(equivalents < 0.4 * plain.iterations);
+  }
+
+  TEST_CASE("focused passes need the incremental update and a threshold in (0, 1], named by option") {
+    const auto f = cdbcm::io::read_fc2d(data_dir / "FrictionContactProblem00071.dat");
+    delassus_nlgs_options o;
+    o.focus_sweeps = 10;
+    o.update = velocity_update::row_recompute;
+    CHECK_THROWS_WITH_AS(solve_delassus_nlgs(f.problem, o), doctest::Contains("focus_sweeps"), input_error);
+    o.update = velocity_update::incremental;
+    o.focus_threshold = 0;
+    CHECK_THROWS_WITH_AS(solve_delassus_nlgs(f.problem, o), doctest::Contains("focus_threshold"),
+                         input_error);
+  }
+
   TEST_CASE("over- and under-relaxation also converge") {
     const auto f = cdbcm::io::read_fc2d(data_dir / "FrictionContactProblem00071.dat");
     for (const double omega : {0.7, 1.3}) {

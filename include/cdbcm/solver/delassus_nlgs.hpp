@@ -62,6 +62,11 @@ struct delassus_nlgs_options {
   double relaxation = 1.0;  ///< omega in (0, 2); 1 is plain Gauss-Seidel
   std::uint64_t seed = 0x2C0FFEE5EEDull;  ///< handed to SweepOrder::begin_step (the shuffled permutations)
   velocity_update update = velocity_update::incremental;  ///< how b_c is obtained at each visit
+  /// Focused passes (docs/theory.md, "Focused passes"): after every fifth sweep, at most this many
+  /// passes over the contacts whose local natural-map error |e_c|^2 is at least focus_threshold of
+  /// the largest, and their neighbours in W; 0 (the default) sweeps only. Incremental update only.
+  int focus_sweeps = 0;
+  double focus_threshold = 0.01;  ///< in (0, 1]: which contacts the passes take
 
   /// Throws input_error naming the option (delassus_nlgs_options.tolerance, ...) if out of range.
   void validate() const {
@@ -75,6 +80,15 @@ struct delassus_nlgs_options {
     if (refresh_every < 1)
       throw input_error("delassus_nlgs_options.refresh_every",
                         "must be >= 1, got " + std::to_string(refresh_every));
+    if (focus_sweeps < 0)
+      throw input_error("delassus_nlgs_options.focus_sweeps",
+                        "must be >= 0, got " + std::to_string(focus_sweeps));
+    if (!(focus_threshold > 0 && focus_threshold <= 1))
+      throw input_error("delassus_nlgs_options.focus_threshold",
+                        "must lie in (0, 1], got " + cdbcm::detail::format_value(focus_threshold));
+    if (focus_sweeps > 0 && update != velocity_update::incremental)
+      throw input_error("delassus_nlgs_options.focus_sweeps",
+                        "focused passes keep u = W r + q up to date: they need the incremental update");
     require_finite("delassus_nlgs_options.relaxation", relaxation);
     if (!(relaxation > 0 && relaxation < 2))
       throw input_error("delassus_nlgs_options.relaxation",
@@ -88,6 +102,7 @@ struct delassus_nlgs_result {
   int iterations = 0;                                      ///< sweeps performed
   double error = std::numeric_limits<double>::infinity();  ///< natural-map error of r
   bool converged = false;                                  ///< error <= tolerance
+  std::uint64_t focus_visits = 0;                          ///< contact visits of the focused passes
   double solve_seconds = 0;                                ///< wall time of solve() (s)
 };
 
@@ -181,7 +196,10 @@ class delassus_nlgs {
     while (!(out.error <= options_.tolerance) && std::isfinite(out.error) &&
            sweeps_ < options_.max_iterations) {
       const int block = std::min(options_.check_every, options_.max_iterations - sweeps_);
-      for (int k = 0; k < block; ++k) sweep();
+      for (int k = 0; k < block; ++k) {
+        sweep();
+        if (options_.focus_sweeps > 0 && sweeps_ % focus_every == 0) focus();
+      }
       // out.error keeps the last exact value (> tolerance) while the estimate says "not yet";
       // a NaN estimate fails the comparison and goes to the exact evaluation too.
       if (kept_u && sweeps_ < options_.max_iterations && sweeps_ - refreshed_at < options_.refresh_every &&
@@ -192,6 +210,7 @@ class delassus_nlgs {
     }
     out.converged = out.error <= options_.tolerance;
     out.iterations = sweeps_;
+    out.focus_visits = focus_visits_;
     out.r = r_;
     out.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
@@ -223,6 +242,7 @@ class delassus_nlgs {
     std::iota(visit_.begin(), visit_.end(), std::uint32_t{0});
     order_.begin_step(options_.seed);
     sweeps_ = 0;
+    focus_visits_ = 0;
     if (options_.update == velocity_update::incremental) {
       if (warm_start.empty())
         std::copy(problem_.q.begin(), problem_.q.end(), u_.begin());  // W 0 + q, exactly
@@ -264,21 +284,63 @@ class delassus_nlgs {
     for (const std::uint32_t c : visit_) r_[c] = visit(c, problem_.W.row_times(c, r_, problem_.q[c]));
   }
 
-  void sweep_incremental() {
+  void visit_incremental(std::uint32_t c) {
+    const laws::impulse2 next = visit(c, u_[c]);
+    const laws::impulse2 dr{next.t - r_[c].t, next.n - r_[c].n};
+    r_[c] = next;
+    if (dr.t == 0 && dr.n == 0) return;
     const auto columns = by_column_.columns();
     const auto blocks = by_column_.blocks();
-    for (const std::uint32_t c : visit_) {
-      const laws::impulse2 next = visit(c, u_[c]);
-      const laws::impulse2 dr{next.t - r_[c].t, next.n - r_[c].n};
-      r_[c] = next;
-      if (dr.t == 0 && dr.n == 0) continue;
-      for (std::uint32_t k = by_column_.row_begin(c); k < by_column_.row_end(c); ++k) {
-        const block2& w = blocks[k];
-        laws::velocity2& ue = u_[columns[k]];
-        ue.t += w.tt * dr.t + w.tn * dr.n;
-        ue.n += w.nt * dr.t + w.nn * dr.n;
-      }
+    for (std::uint32_t k = by_column_.row_begin(c); k < by_column_.row_end(c); ++k) {
+      const block2& w = blocks[k];
+      laws::velocity2& ue = u_[columns[k]];
+      ue.t += w.tt * dr.t + w.tn * dr.n;
+      ue.n += w.nt * dr.t + w.nn * dr.n;
     }
+  }
+
+  void sweep_incremental() {
+    for (const std::uint32_t c : visit_) visit_incremental(c);
+  }
+
+  // Sweeps between two choices of the focused passes' contacts, and passes between two measures.
+  static constexpr int focus_every = 5;
+  static constexpr int focus_group = 5;
+
+  // The focused passes (delassus_nlgs_options::focus_sweeps), on the kept u.
+  void focus() {
+    const std::size_t n = r_.size();
+    double largest = 0;
+    for (std::size_t c = 0; c < n; ++c)
+      largest = std::max(largest, natural_map_squared(r_[c], u_[c], problem_.mu[c]));
+    if (!(largest > 0)) return;
+    const double bound = options_.focus_threshold * largest;
+    chosen_.assign(n, 0);
+    hot_.clear();
+    const auto add = [&](std::uint32_t c) {
+      if (!chosen_[c]) chosen_[c] = 1, hot_.push_back(c);
+    };
+    for (std::uint32_t c = 0; c < n; ++c)
+      if (natural_map_squared(r_[c], u_[c], problem_.mu[c]) >= bound) add(c);
+    const std::size_t seeds = hot_.size();
+    for (std::size_t k = 0; k < seeds; ++k) {
+      const std::uint32_t c = hot_[k];
+      for (std::uint32_t b = problem_.W.row_begin(c); b < problem_.W.row_end(c); ++b)
+        add(problem_.W.columns()[b]);
+    }
+    std::sort(hot_.begin(), hot_.end());
+    int done = 0;
+    while (done < options_.focus_sweeps) {
+      const int group = std::min(focus_group, options_.focus_sweeps - done);
+      for (int g = 0; g < group; ++g)
+        for (const std::uint32_t c : hot_) visit_incremental(c);
+      done += group;
+      double worst = 0;
+      for (const std::uint32_t c : hot_)
+        worst = std::max(worst, natural_map_squared(r_[c], u_[c], problem_.mu[c]));
+      if (worst < bound) break;
+    }
+    focus_visits_ += static_cast<std::uint64_t>(done) * hot_.size();
   }
 
   const delassus_problem& problem_;
@@ -292,6 +354,9 @@ class delassus_nlgs {
   std::vector<std::uint32_t> visit_;
   double q_norm_ = 0;
   int sweeps_ = 0;
+  std::vector<std::uint8_t> chosen_;  // per contact: in hot_ (focused passes)
+  std::vector<std::uint32_t> hot_;    // the contacts of the current focused passes
+  std::uint64_t focus_visits_ = 0;
 };
 
 /// Solves problem p by NLGS from warm_start (or zero impulses).
