@@ -262,7 +262,8 @@ TEST_SUITE("solver/delassus_nlgs") {
     CHECK(equivalents < 0.4 * plain.iterations);
   }
 
-  TEST_CASE("focused passes need the incremental update and a threshold in (0, 1], named by option") {
+  TEST_CASE(
+      "focused passes need the incremental update and a threshold above 0 and at most 1, named by option") {
     const auto f = cdbcm::io::read_fc2d(data_dir / "FrictionContactProblem00071.dat");
     delassus_nlgs_options o;
     o.focus_sweeps = 10;
