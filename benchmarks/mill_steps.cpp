@@ -10,7 +10,8 @@
 // balls.density=2500 or numerics.solver=subspace; solver.subspace_interval=N sets the sweeps
 // between two subspace solves, solver.anderson_depth=N the sweeps Anderson mixing combines,
 // solver.prefetch_above_bytes=N the rows' size above which the sweep loop prefetches (0: always;
-// speed only, the same bits). The last line
+// speed only, the same bits); solver.focus_sweeps=N and solver.focus_threshold=X set the passes of
+// numerics.solver=focused (solver/focused_passes.hpp). The last line
 // adds the distribution of sweeps per step (median, 90th and 99th percentiles, largest).
 //
 // Sweep orders compared on the same states: compare.sweeps=ORDER,ORDER,... (names of

@@ -270,8 +270,8 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 43);
-  CHECK(keys.size() == 43);
+  CHECK(count == 45);
+  CHECK(keys.size() == 45);
   CHECK(keys.count("numerics.relock_steps") == 1);
   CHECK(keys.count("numerics.sweep") == 1);
   CHECK(keys.count("material.drift_correction") == 1);
@@ -347,6 +347,15 @@ TEST_CASE("integer fields out of range") {
   c.numerics.relock_steps = 0;
   CHECK(field_of_error(c) == "numerics.relock_steps");
   CHECK(contains(validation_error(c), "got 0"));
+  c = {};
+  c.numerics.focus_sweeps = 0;
+  CHECK(field_of_error(c) == "numerics.focus_sweeps");
+  c = {};
+  c.numerics.focus_threshold = 0;
+  CHECK(field_of_error(c) == "numerics.focus_threshold");
+  c.numerics.focus_threshold = 1.5;
+  CHECK(field_of_error(c) == "numerics.focus_threshold");
+  CHECK(contains(validation_error(c), "1.5"));
   c = {};
   c.output.samples = 0;
   CHECK(field_of_error(c) == "output.samples");

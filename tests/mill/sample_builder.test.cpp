@@ -203,3 +203,20 @@ TEST_CASE("the run's law takes the material keys, the drift correction among the
   c.material.drift_stage = "velocity";
   CHECK(mill::run_law(c).drift_at == laws::drift_stage::velocity);
 }
+
+TEST_CASE("the run's solver settings come from the config's numerics, the focused passes' included") {
+  mill::mill_config c = small_mill();
+  c.numerics.solver = "focused";
+  c.numerics.focus_sweeps = 37;
+  c.numerics.focus_threshold = 0.125;
+  c.numerics.park_open = 0;
+  const simulation_parameters p = mill::run_parameters(c);
+  CHECK(p.solver.method == solver::solver_method::focused);
+  CHECK(p.solver.focus_sweeps == 37);
+  CHECK(p.solver.focus_threshold == 0.125);
+  CHECK_FALSE(p.solver.park_open);
+  c.numerics.solver = "anderson";
+  CHECK(mill::run_parameters(c).solver.method == solver::solver_method::anderson);
+  c.numerics.solver = "nlgs";
+  CHECK(mill::run_parameters(c).solver.method == solver::solver_method::nlgs);
+}

@@ -151,6 +151,12 @@ struct numerics_config {
   /// (Gauss-Seidel sweeps with extra passes over the points that carry the residual;
   /// solver/focused_passes.hpp).
   std::string solver = "nlgs";
+  /// With solver "focused": at most this many passes over the chosen points after a checked sweep
+  /// (solver::solver_parameters::focus_sweeps).
+  int focus_sweeps = 100;
+  /// With solver "focused": a point is chosen when its |dU|^2 in a checked sweep is at least this
+  /// fraction of the largest, in (0, 1] (solver::solver_parameters::focus_threshold).
+  double focus_threshold = 0.01;
   /// The order in which Gauss-Seidel visits the points in each sweep, one of
   /// solver::sweep::sweep_kind_names (solver/sweep/selectable.hpp): "shuffled" (the paper-run
   /// default, a fresh random permutation every sweep), "forward", "alternating", "block_shuffled"
@@ -240,6 +246,8 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "relock_steps", c.numerics.relock_steps);
   visit("numerics", "park_open", c.numerics.park_open);
   visit("numerics", "solver", c.numerics.solver);
+  visit("numerics", "focus_sweeps", c.numerics.focus_sweeps);
+  visit("numerics", "focus_threshold", c.numerics.focus_threshold);
   visit("numerics", "sweep", c.numerics.sweep);
   visit("numerics", "sweep_block", c.numerics.sweep_block);
   visit("numerics", "sweep_parts", c.numerics.sweep_parts);
@@ -457,6 +465,9 @@ inline void mill_config::validate() const {
   detail::check_int("numerics.merge_sides", numerics.merge_sides, 0, 1);
   detail::check_int("numerics.release_region", numerics.release_region, 0, 1);
   detail::check_int("numerics.relock_steps", numerics.relock_steps, 1, 1000000000);
+  detail::check_int("numerics.focus_sweeps", numerics.focus_sweeps, 1, 1000000);
+  detail::check_positive("numerics.focus_threshold", numerics.focus_threshold, "");
+  detail::check_unit_interval("numerics.focus_threshold", numerics.focus_threshold);
   detail::check_int("numerics.park_open", numerics.park_open, 0, 1);
   detail::check_int("numerics.sweep_threads", numerics.sweep_threads, 0, 4096);
   if (sweep_kind == solver::sweep::sweep_kind::partitioned && numerics.solver == "anderson")

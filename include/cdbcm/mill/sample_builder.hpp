@@ -108,6 +108,8 @@ inline simulation_parameters run_parameters(const mill_config& c) {
   p.fragments.release_region = c.numerics.release_region != 0;
   p.fragments.relock_steps = c.numerics.relock_steps;
   p.solver.park_open = c.numerics.park_open != 0;
+  p.solver.focus_sweeps = c.numerics.focus_sweeps;
+  p.solver.focus_threshold = c.numerics.focus_threshold;
   p.solver.method = c.numerics.solver == "subspace"   ? solver::solver_method::subspace
                     : c.numerics.solver == "anderson" ? solver::solver_method::anderson
                     : c.numerics.solver == "focused"  ? solver::solver_method::focused

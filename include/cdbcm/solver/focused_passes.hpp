@@ -54,6 +54,9 @@ class focused_passes {
   /// nlgs_solve fills work.point_change on every measured sweep.
   static constexpr bool wants_point_changes = true;
 
+  /// The hooks of one solve over `rows` and `bodies` (nlgs_solve's spans), with its law, time step
+  /// and parameters; `work` is the solve's workspace (its order and point changes), `focus` the
+  /// passes' own.
   focused_passes(std::span<contact_row> rows, std::span<const typename Law::point_state> states,
                  std::span<laws::contact_status> status, std::span<body::body_velocity> bodies,
                  const Law& law, double theta_h, double time_step, const solver_parameters& params,
@@ -78,6 +81,7 @@ class focused_passes {
     focus_.passes = 0;
   }
 
+  /// Nothing before a sweep.
   void before_sweep(int /*sweep*/) {}
 
   /// Full sweeps at least between two selections: with a check after every sweep (check_every = 1)
