@@ -5,5 +5,6 @@
 #include "cdbcm/io/atomic_file.hpp"
 #include "cdbcm/io/checkpoint.hpp"
 #include "cdbcm/io/fc2d_reader.hpp"
+#include "cdbcm/io/fc2d_writer.hpp"
 #include "cdbcm/io/progress_bar.hpp"
 #include "cdbcm/io/vtk_writer.hpp"
