@@ -287,7 +287,7 @@ TEST_CASE("every invalid field throws with its dotted key") {
     using T = std::remove_cvref_t<decltype(member)>;
     if constexpr (std::is_same_v<T, double>) keys.push_back(std::string(group) + "." + std::string(key));
   });
-  CHECK(keys.size() == 27);
+  CHECK(keys.size() == 28);
   for (const double bad :
        {std::numeric_limits<double>::quiet_NaN(), -1.0, std::numeric_limits<double>::infinity()}) {
     for (const auto& dotted : keys) {
