@@ -270,8 +270,9 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 45);
-  CHECK(keys.size() == 45);
+  CHECK(count == 46);
+  CHECK(keys.size() == 46);
+  CHECK(keys.count("numerics.focus_relaxation") == 1);
   CHECK(keys.count("numerics.relock_steps") == 1);
   CHECK(keys.count("numerics.sweep") == 1);
   CHECK(keys.count("material.drift_correction") == 1);
@@ -287,7 +288,7 @@ TEST_CASE("every invalid field throws with its dotted key") {
     using T = std::remove_cvref_t<decltype(member)>;
     if constexpr (std::is_same_v<T, double>) keys.push_back(std::string(group) + "." + std::string(key));
   });
-  CHECK(keys.size() == 28);
+  CHECK(keys.size() == 29);
   for (const double bad :
        {std::numeric_limits<double>::quiet_NaN(), -1.0, std::numeric_limits<double>::infinity()}) {
     for (const auto& dotted : keys) {
@@ -356,6 +357,12 @@ TEST_CASE("integer fields out of range") {
   c.numerics.focus_threshold = 1.5;
   CHECK(field_of_error(c) == "numerics.focus_threshold");
   CHECK(contains(validation_error(c), "1.5"));
+  c.numerics.focus_threshold = 0.01;
+  c.numerics.focus_relaxation = 0;
+  CHECK(field_of_error(c) == "numerics.focus_relaxation");
+  c.numerics.focus_relaxation = 2;  // successive over-relaxation diverges at w >= 2
+  CHECK(field_of_error(c) == "numerics.focus_relaxation");
+  CHECK(contains(validation_error(c), "(0, 2)"));
   c = {};
   c.output.samples = 0;
   CHECK(field_of_error(c) == "output.samples");

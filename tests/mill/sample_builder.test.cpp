@@ -209,11 +209,13 @@ TEST_CASE("the run's solver settings come from the config's numerics, the focuse
   c.numerics.solver = "focused";
   c.numerics.focus_sweeps = 37;
   c.numerics.focus_threshold = 0.125;
+  c.numerics.focus_relaxation = 1.25;
   c.numerics.park_open = 0;
   const simulation_parameters p = mill::run_parameters(c);
   CHECK(p.solver.method == solver::solver_method::focused);
   CHECK(p.solver.focus_sweeps == 37);
   CHECK(p.solver.focus_threshold == 0.125);
+  CHECK(p.solver.focus_relaxation == 1.25);
   CHECK_FALSE(p.solver.park_open);
   c.numerics.solver = "anderson";
   CHECK(mill::run_parameters(c).solver.method == solver::solver_method::anderson);

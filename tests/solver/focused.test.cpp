@@ -69,14 +69,52 @@ TEST_SUITE("solver/focused") {
                             << visits(fo.solve) << " in " << fo.solve.iterations << " sweeps and "
                             << fo.solve.focus_visits << " pass visits; natural-map error " << e_gs << " and "
                             << e_fo);
-    // Measured: 1.71e6 against 3.60e5 visits (23 070 sweeps against 1 685 and 235 000 pass visits):
-    // the column is 14 of the 74 points, and the passes go to it alone.
+    // Measured: 1.71e6 against 1.96e5 visits (23 070 sweeps against 560 and 154 000 pass visits,
+    // over-relaxed by the default 1.3; 3.2e5 unrelaxed): the column is 14 of the 74 points, and the
+    // passes go to it alone.
     CHECK(visits(fo.solve) < 0.3 * visits(gs.solve));
     // The same stopping test leaves errors of the same size on the same problem: measured 0.0090
-    // and 0.0089 relative to |q| (the velocity test at 1e-5, with the light points' W R as its
+    // and 0.0078 relative to |q| (the velocity test at 1e-5, with the light points' W R as its
     // scale, is loose on the heavy block).
     CHECK(e_fo < 1.5 * e_gs);
     CHECK(e_gs < 1.5 * e_fo);
+  }
+
+  TEST_CASE("over-relaxed passes converge the heavy column to the same problem's solution in fewer visits") {
+    // The column's Gauss-Seidel error shrinks by about 1/(1 + m/M) per pass (M/m = 1000 at the
+    // top); successive over-relaxation of the passes shortens that, and the solve still ends on a
+    // plain sweep, so both stop at errors of the same size.
+    std::vector<solver::step_problem> problems;
+    const auto keep = [&problems](const solver::step_problem& p) { problems.push_back(p); };
+    auto plain = row_and_heavy_column(solver::solver_method::focused);
+    auto params = plain.parameters();
+    params.solver.focus_relaxation = 1.0;
+    plain.set_solver_parameters(params.solver);
+    auto relaxed = row_and_heavy_column(solver::solver_method::focused);
+    REQUIRE(relaxed.parameters().solver.focus_relaxation == 1.3);  // the default
+    plain.contact_solver().on_problem = keep;
+    relaxed.contact_solver().on_problem = keep;
+    const step_report a = plain.step();
+    const step_report b = relaxed.step();
+    REQUIRE(problems.size() == 2);
+    REQUIRE(a.solve.converged);
+    REQUIRE(b.solve.converged);
+    const solver::delassus_problem& p = problems[0].problem;
+    const auto error_of = [&](const simulation<>& sim) {
+      std::vector<laws::impulse2> r(p.contacts());
+      for (std::size_t k = 0; k < r.size(); ++k)
+        r[k] = {sim.contacts()[problems[0].row[k]].r_t, sim.contacts()[problems[0].row[k]].r_n};
+      return solver::natural_map_error(p, r);
+    };
+    const double e_a = error_of(plain), e_b = error_of(relaxed);
+    MESSAGE("visits: w = 1 " << visits(a.solve) << ", w = 1.3 " << visits(b.solve) << "; natural-map error "
+                             << e_a << " and " << e_b);
+    // Measured: 3.23e5 against 1.96e5 visits, errors 0.0085 and 0.0078.
+    CHECK(visits(b.solve) < 0.8 * visits(a.solve));
+    CHECK(e_b < 1.5 * e_a);
+    CHECK(e_a < 1.5 * e_b);
+    // The returned impulses are admissible: a plain sweep was the last to touch them.
+    for (const auto& c : relaxed.contacts()) CHECK(c.r_n >= 0);
   }
 
   TEST_CASE("focused passes need a serial sweep order and valid settings, named by field") {
@@ -87,5 +125,8 @@ TEST_SUITE("solver/focused") {
     params.solver.focus_sweeps = 50;
     params.solver.focus_threshold = 2;
     CHECK_THROWS_WITH_AS(simulation<>{params}, doctest::Contains("solver.focus_threshold"), input_error);
+    params.solver.focus_threshold = 0.01;
+    params.solver.focus_relaxation = 2;
+    CHECK_THROWS_WITH_AS(simulation<>{params}, doctest::Contains("solver.focus_relaxation"), input_error);
   }
 }

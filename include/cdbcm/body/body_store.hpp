@@ -38,6 +38,12 @@ struct body_velocity {
   double inv_inertia = 0;  ///< 1/moment of inertia about the centroid (1/(kg m)); 0 likewise
 };
 
+/// Whether impulses move the body: false for the ground slot and kinematic bodies (walls, drums),
+/// whose inverse mass and inertia are exactly 0 by construction, never the result of arithmetic.
+inline bool is_movable(const body_velocity& b) {
+  return b.inv_mass != 0 || b.inv_inertia != 0;
+}
+
 /// Every body of a simulation in structure-of-arrays form: shapes (local vertices), mass
 /// properties, positions and the packed velocity records the solver sweeps over. Index size() is
 /// the ground slot that walls use in contact rows (zero velocity and inverse mass).

@@ -157,6 +157,9 @@ struct numerics_config {
   /// With solver "focused": a point is chosen when its |dU|^2 in a checked sweep is at least this
   /// fraction of the largest, in (0, 1] (solver::solver_parameters::focus_threshold).
   double focus_threshold = 0.01;
+  /// With solver "focused": the passes' over-relaxation, in (0, 2)
+  /// (solver::solver_parameters::focus_relaxation).
+  double focus_relaxation = 1.3;
   /// The order in which Gauss-Seidel visits the points in each sweep, one of
   /// solver::sweep::sweep_kind_names (solver/sweep/selectable.hpp): "shuffled" (the paper-run
   /// default, a fresh random permutation every sweep), "forward", "alternating", "block_shuffled"
@@ -248,6 +251,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "solver", c.numerics.solver);
   visit("numerics", "focus_sweeps", c.numerics.focus_sweeps);
   visit("numerics", "focus_threshold", c.numerics.focus_threshold);
+  visit("numerics", "focus_relaxation", c.numerics.focus_relaxation);
   visit("numerics", "sweep", c.numerics.sweep);
   visit("numerics", "sweep_block", c.numerics.sweep_block);
   visit("numerics", "sweep_parts", c.numerics.sweep_parts);
@@ -468,6 +472,7 @@ inline void mill_config::validate() const {
   detail::check_int("numerics.focus_sweeps", numerics.focus_sweeps, 1, 1000000);
   detail::check_positive("numerics.focus_threshold", numerics.focus_threshold, "");
   detail::check_unit_interval("numerics.focus_threshold", numerics.focus_threshold);
+  detail::check("numerics.focus_relaxation", numerics.focus_relaxation, 0, true, 2, true, "");
   detail::check_int("numerics.park_open", numerics.park_open, 0, 1);
   detail::check_int("numerics.sweep_threads", numerics.sweep_threads, 0, 4096);
   if (sweep_kind == solver::sweep::sweep_kind::partitioned && numerics.solver == "anderson")

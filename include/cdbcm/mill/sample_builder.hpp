@@ -110,6 +110,7 @@ inline simulation_parameters run_parameters(const mill_config& c) {
   p.solver.park_open = c.numerics.park_open != 0;
   p.solver.focus_sweeps = c.numerics.focus_sweeps;
   p.solver.focus_threshold = c.numerics.focus_threshold;
+  p.solver.focus_relaxation = c.numerics.focus_relaxation;
   p.solver.method = c.numerics.solver == "subspace"   ? solver::solver_method::subspace
                     : c.numerics.solver == "anderson" ? solver::solver_method::anderson
                     : c.numerics.solver == "focused"  ? solver::solver_method::focused

@@ -310,9 +310,12 @@ class delassus_nlgs {
   // The focused passes (delassus_nlgs_options::focus_sweeps), on the kept u.
   void focus() {
     const std::size_t n = r_.size();
+    error_.resize(n);
     double largest = 0;
-    for (std::size_t c = 0; c < n; ++c)
-      largest = std::max(largest, natural_map_squared(r_[c], u_[c], problem_.mu[c]));
+    for (std::size_t c = 0; c < n; ++c) {
+      error_[c] = natural_map_squared(r_[c], u_[c], problem_.mu[c]);
+      largest = std::max(largest, error_[c]);
+    }
     if (!(largest > 0)) return;
     const double bound = options_.focus_threshold * largest;
     chosen_.assign(n, 0);
@@ -321,7 +324,7 @@ class delassus_nlgs {
       if (!chosen_[c]) chosen_[c] = 1, hot_.push_back(c);
     };
     for (std::uint32_t c = 0; c < n; ++c)
-      if (natural_map_squared(r_[c], u_[c], problem_.mu[c]) >= bound) add(c);
+      if (error_[c] >= bound) add(c);
     const std::size_t seeds = hot_.size();
     for (std::size_t k = 0; k < seeds; ++k) {
       const std::uint32_t c = hot_[k];
@@ -356,6 +359,7 @@ class delassus_nlgs {
   int sweeps_ = 0;
   std::vector<std::uint8_t> chosen_;  // per contact: in hot_ (focused passes)
   std::vector<std::uint32_t> hot_;    // the contacts of the current focused passes
+  std::vector<double> error_;         // per contact: |e_c|^2 when the passes' contacts were chosen
   std::uint64_t focus_visits_ = 0;
 };
 

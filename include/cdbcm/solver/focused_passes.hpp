@@ -16,6 +16,18 @@
 // the same law), so a converged solution is the same problem's solution; only where the work goes
 // changes. Convergence is still decided by a full checked sweep.
 //
+// Two things make a pass cheaper than a sweep's visits to the same points. Over-relaxation
+// (focus_relaxation, w = 1.3): a ball of mass M pressing a pentagon of mass m against the wall is a
+// two-point problem whose Gauss-Seidel error shrinks by 1/(1 + m/M) per pass, so its impulses
+// grow by a nearly constant amount per pass for about M/m passes; R <- w R* + (1 - w) R_old
+// extrapolates that growth (successive over-relaxation, whose fixed point is Gauss-Seidel's: R =
+// R* there). The iterate may leave the law's admissible set between passes, never at the end: the
+// full sweeps keep `relaxation` (1), and a solve ends on a checked full sweep. And the order of the
+// chosen points, storage order dealt into interleave_ways streams (the 1st, the (n/4+1)th, ...):
+// points that follow each other in storage share their bodies (the two points of a side-side
+// contact), so in plain storage order each visit waits for the velocity the previous one wrote;
+// dealt out, consecutive visits are independent and the core overlaps them.
+//
 // Measured on 40 steps of the flowing bed written out as FC2D problems (one pass of residuals per
 // selection counted as a sweep): 1 150-1 190 sweep-equivalents per step on average to the
 // natural-map error 1e-6 against 3 542 for plain forward sweeps.
@@ -39,8 +51,8 @@ struct focus_workspace {
   std::vector<std::uint32_t> body_start;  ///< CSR offsets of the swept points by movable body
   std::vector<std::uint32_t> body_point;  ///< the swept points of each body
   std::vector<std::uint8_t> chosen;       ///< per row: already in `hot`
+  std::vector<std::uint32_t> sequence;    ///< `hot` in the order of the passes (interleaved)
   std::uint64_t visits = 0;               ///< visits of the passes in the current solve
-  std::uint32_t passes = 0;               ///< selections made in the current solve
 };
 
 namespace detail {
@@ -74,11 +86,10 @@ class focused_passes {
               work.settled.data(),
               theta_h,
               time_step,
-              params.relaxation,
+              params.focus_relaxation,
               params.norm == convergence_norm::velocity_change,
               nullptr} {
     focus_.visits = 0;
-    focus_.passes = 0;
   }
 
   /// Nothing before a sweep.
@@ -89,6 +100,9 @@ class focused_passes {
   static constexpr int sweeps_between = 5;
   /// Passes between two measures of the chosen points.
   static constexpr int group_passes = 5;
+  /// Streams the chosen points are dealt into (the file comment). Measured on the flowing bed,
+  /// 2 000 steps each: 21.0 ns per pass visit in storage order, 17.6 with 2 streams, 17.3 with 4.
+  static constexpr std::size_t interleave_ways = 4;
 
   /// After a checked sweep that did not converge, sweeps_between sweeps or more after the previous
   /// selection: choose the points and sweep them.
@@ -118,13 +132,13 @@ class focused_passes {
             add(focus_.body_point[p]);
     }
     std::sort(focus_.hot.begin(), focus_.hot.end());
-    const std::span<const std::uint32_t> hot(focus_.hot);
+    deal_out(focus_.hot, focus_.sequence);
+    const std::span<const std::uint32_t> hot(focus_.sequence);
     // In groups of group_passes: the group's last pass measures the chosen points' |dU|^2 (the pass
     // before it records their velocities), and the passes stop once the largest has fallen below
     // the bound that chose them: the chosen points are then no further from convergence than the
-    // points left out were. The last pass records the velocities the next
-    // checked sweep compares with when that is the next sweep (check_every = 1), as a full sweep
-    // before a checked one does.
+    // points left out were. The last pass records the velocities the next checked sweep compares
+    // with when that is the next sweep (check_every = 1), as a full sweep before a checked one does.
     const bool record_last = params_.check_every == 1;
     int done = 0;
     while (done < params_.focus_sweeps) {
@@ -140,11 +154,20 @@ class focused_passes {
       if (group >= 2 && sums.max_change < bound) break;
     }
     focus_.visits += static_cast<std::uint64_t>(done) * hot.size();
-    ++focus_.passes;
   }
 
  private:
-  bool movable(body::body_index b) const { return bodies_[b].inv_mass != 0 || bodies_[b].inv_inertia != 0; }
+  bool movable(body::body_index b) const { return body::is_movable(bodies_[b]); }
+
+  // `sorted` dealt into interleave_ways streams: sorted[0], sorted[s], sorted[2s], sorted[3s],
+  // sorted[1], ... with s = ceil(n / interleave_ways).
+  static void deal_out(const std::vector<std::uint32_t>& sorted, std::vector<std::uint32_t>& out) {
+    const std::size_t n = sorted.size(), stride = (n + interleave_ways - 1) / interleave_ways;
+    out.clear();
+    for (std::size_t k = 0; k < stride; ++k)
+      for (std::size_t w = 0; w < interleave_ways; ++w)
+        if (k + w * stride < n) out.push_back(sorted[k + w * stride]);
+  }
 
   void add(std::uint32_t a) {
     if (focus_.chosen[a]) return;

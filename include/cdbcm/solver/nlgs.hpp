@@ -86,12 +86,12 @@ struct sweep_sums {
 inline void apply_impulse_to_movable(const contact_row& c, body::body_velocity& bi, body::body_velocity& bj,
                                      double d_t, double d_n) {
   const double px = -c.ny * d_t + c.nx * d_n, py = c.nx * d_t + c.ny * d_n;
-  if (bi.inv_mass != 0 || bi.inv_inertia != 0) {
+  if (body::is_movable(bi)) {
     bi.vx += bi.inv_mass * px;
     bi.vy += bi.inv_mass * py;
     bi.omega += bi.inv_inertia * (d_t * c.rti + d_n * c.rni);
   }
-  if (bj.inv_mass != 0 || bj.inv_inertia != 0) {
+  if (body::is_movable(bj)) {
     bj.vx -= bj.inv_mass * px;
     bj.vy -= bj.inv_mass * py;
     bj.omega -= bj.inv_inertia * (d_t * c.rtj + d_n * c.rnj);

@@ -59,6 +59,11 @@ struct solver_parameters {
   /// fraction of the largest (dimensionless, in (0, 1]).
   double focus_threshold = 0.01;
   int focus_sweeps = 100;  ///< method focused: most passes over the chosen points after a checked sweep, >= 1
+  /// Method focused: the passes' over-relaxation w, R <- w R* + (1 - w) R_old, in (0, 2). It
+  /// shortens a chain under a heavy ball from about M/m passes to about sqrt(M/m) (successive
+  /// over-relaxation); the full sweeps keep `relaxation`, so every solve still ends on a plain
+  /// Gauss-Seidel sweep. 1.3, chosen by measurement (docs/performance.md, "Over-relaxed passes").
+  double focus_relaxation = 1.3;
   /// Whether open points with no impulse that are not closing are held out of a serial sweep and
   /// checked at every checked sweep instead (solver/open_parking.hpp; exact: a parked point the law
   /// asks an impulse of rejoins the sweep). With a parallel sweep order the parts are cut from the
@@ -83,6 +88,10 @@ struct solver_parameters {
     require_in_range("solver.anderson_depth", anderson_depth, 1, 64);
     require_in_range("solver.focus_threshold", focus_threshold, 1e-12, 1.0);
     require_in_range("solver.focus_sweeps", focus_sweeps, 1, 1e6);
+    require_finite("solver.focus_relaxation", focus_relaxation);
+    if (!(focus_relaxation > 0 && focus_relaxation < 2))
+      throw input_error("solver.focus_relaxation",
+                        "must lie in (0, 2), got " + cdbcm::detail::format_value(focus_relaxation));
   }
 };
 

@@ -106,9 +106,7 @@ step_problem assemble_step_problem(std::span<const contact_row> rows,
     apply_impulse(c, free[c.i], free[c.j], -c.r_t, -c.r_n);
   }
   // The incidences of the movable bodies, grouped by body (counting sort).
-  const auto movable = [&](body::body_index b) {
-    return bodies[b].inv_mass > 0 || bodies[b].inv_inertia > 0;
-  };
+  const auto movable = [&](body::body_index b) { return body::is_movable(bodies[b]); };
   std::vector<std::uint32_t> start(bodies.size() + 1, 0);
   for (const std::uint32_t a : active) {
     if (movable(rows[a].i)) ++start[rows[a].i + 1];

@@ -112,7 +112,7 @@ subspace_step(std::span<contact_row> rows, std::span<const typename Law::point_s
   constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
   subspace_outcome out;
   const std::size_t n_active = active.size();
-  const auto movable = [](const body::body_velocity& b) { return b.inv_mass != 0 || b.inv_inertia != 0; };
+  const auto movable = [](const body::body_velocity& b) { return body::is_movable(b); };
 
   out.residual_before =
       detail::jacobi_residual(std::span<const contact_row>(rows), states, active,

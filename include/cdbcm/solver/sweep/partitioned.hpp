@@ -82,9 +82,7 @@ class partitioned {
                  std::span<const body::body_velocity> bodies) {
     parts_ = requested_ > 0 ? requested_ : static_cast<std::uint32_t>(std::max(1, detail::max_threads()));
     const auto n = static_cast<std::uint32_t>(bodies.size());
-    const auto movable = [&](body::body_index b) {
-      return bodies[b].inv_mass != 0 || bodies[b].inv_inertia != 0;
-    };
+    const auto movable = [&](body::body_index b) { return body::is_movable(bodies[b]); };
     // The slot of a point under the cut in part_of_: its part, or `across` for a point across it.
     const auto slot = [&](const contact_row& c, std::uint32_t across) {
       const std::uint32_t pi = part_of_[c.i], pj = part_of_[c.j];
