@@ -79,6 +79,9 @@ std::optional<int> parse_arguments(int argc, char** argv, arguments& a) {
          "the passes take the contacts whose local natural-map error squared is at least this fraction "
          "of the largest, in (0, 1]")
       ->check(CLI::Range(1e-12, 1.0));
+  app.add_option("--focus-relaxation", a.options.focus_relaxation,
+                 "over-relaxation of the focused passes, R <- w R* + (1 - w) R_old, in (0, 2)")
+      ->check(cli::open_interval(0, 2));
   app.add_option("--sweep-block", a.sweep_block, "contacts per block of --sweep block_shuffled")
       ->check(CLI::Range(1, 1'000'000'000));
   std::string update =

@@ -263,7 +263,8 @@ TEST_SUITE("solver/delassus_nlgs") {
   }
 
   TEST_CASE(
-      "focused passes need the incremental update and a threshold above 0 and at most 1, named by option") {
+      "focused passes need the incremental update, a threshold above 0 and at most 1, a relaxation between 0 "
+      "and 2, named by option") {
     const auto f = cdbcm::io::read_fc2d(data_dir / "FrictionContactProblem00071.dat");
     delassus_nlgs_options o;
     o.focus_sweeps = 10;
@@ -272,6 +273,10 @@ TEST_SUITE("solver/delassus_nlgs") {
     o.update = velocity_update::incremental;
     o.focus_threshold = 0;
     CHECK_THROWS_WITH_AS(solve_delassus_nlgs(f.problem, o), doctest::Contains("focus_threshold"),
+                         input_error);
+    o.focus_threshold = 0.01;
+    o.focus_relaxation = 2;
+    CHECK_THROWS_WITH_AS(solve_delassus_nlgs(f.problem, o), doctest::Contains("focus_relaxation"),
                          input_error);
   }
 

@@ -67,6 +67,9 @@ struct delassus_nlgs_options {
   /// the largest, and their neighbours in W; 0 (the default) sweeps only. Incremental update only.
   int focus_sweeps = 0;
   double focus_threshold = 0.01;  ///< in (0, 1]: which contacts the passes take
+  /// The passes' over-relaxation in (0, 2), in place of `relaxation` (the sweeps keep that one), as
+  /// solver::solver_parameters::focus_relaxation in the body-level solver.
+  double focus_relaxation = 1.3;
 
   /// Throws input_error naming the option (delassus_nlgs_options.tolerance, ...) if out of range.
   void validate() const {
@@ -93,6 +96,10 @@ struct delassus_nlgs_options {
     if (!(relaxation > 0 && relaxation < 2))
       throw input_error("delassus_nlgs_options.relaxation",
                         "must lie in (0, 2), got " + cdbcm::detail::format_value(relaxation));
+    require_finite("delassus_nlgs_options.focus_relaxation", focus_relaxation);
+    if (!(focus_relaxation > 0 && focus_relaxation < 2))
+      throw input_error("delassus_nlgs_options.focus_relaxation",
+                        "must lie in (0, 2), got " + cdbcm::detail::format_value(focus_relaxation));
   }
 };
 
@@ -265,27 +272,28 @@ class delassus_nlgs {
     }
   }
 
-  laws::impulse2 relax(const laws::impulse2& solved, const laws::impulse2& old) const {
-    const double w = options_.relaxation;
+  static laws::impulse2 relax(const laws::impulse2& solved, const laws::impulse2& old, double w) {
     if (w == 1.0) return solved;
     return {w * solved.t + (1 - w) * old.t, w * solved.n + (1 - w) * old.n};
   }
 
-  laws::impulse2 visit(std::uint32_t c, const laws::velocity2& u_c) const {
+  // The local solve of contact c with the others' impulses in u_c, relaxed by w.
+  laws::impulse2 visit(std::uint32_t c, const laws::velocity2& u_c, double w) const {
     const symmetric_block& s = local_[c];
     const laws::impulse2& rc = r_[c];
     const double b_t = u_c.t - (s.tt * rc.t + s.tn * rc.n);
     const double b_n = u_c.n - (s.tn * rc.t + s.nn * rc.n);
     const auto sol = laws::solve_coulomb_local(s.tt, s.tn, s.nn, b_t, b_n, problem_.mu[c], s.factors);
-    return relax(sol.r, rc);
+    return relax(sol.r, rc, w);
   }
 
   void sweep_rows() {
-    for (const std::uint32_t c : visit_) r_[c] = visit(c, problem_.W.row_times(c, r_, problem_.q[c]));
+    for (const std::uint32_t c : visit_)
+      r_[c] = visit(c, problem_.W.row_times(c, r_, problem_.q[c]), options_.relaxation);
   }
 
-  void visit_incremental(std::uint32_t c) {
-    const laws::impulse2 next = visit(c, u_[c]);
+  void visit_incremental(std::uint32_t c, double w) {
+    const laws::impulse2 next = visit(c, u_[c], w);
     const laws::impulse2 dr{next.t - r_[c].t, next.n - r_[c].n};
     r_[c] = next;
     if (dr.t == 0 && dr.n == 0) return;
@@ -300,7 +308,7 @@ class delassus_nlgs {
   }
 
   void sweep_incremental() {
-    for (const std::uint32_t c : visit_) visit_incremental(c);
+    for (const std::uint32_t c : visit_) visit_incremental(c, options_.relaxation);
   }
 
   // Sweeps between two choices of the focused passes' contacts, and passes between two measures.
@@ -336,7 +344,7 @@ class delassus_nlgs {
     while (done < options_.focus_sweeps) {
       const int group = std::min(focus_group, options_.focus_sweeps - done);
       for (int g = 0; g < group; ++g)
-        for (const std::uint32_t c : hot_) visit_incremental(c);
+        for (const std::uint32_t c : hot_) visit_incremental(c, options_.focus_relaxation);
       done += group;
       double worst = 0;
       for (const std::uint32_t c : hot_)
