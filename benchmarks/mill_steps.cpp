@@ -1,6 +1,7 @@
 // Whole steps of a mill preset, timed by stage: the measuring program of docs/performance.md,
 // "Rigid fragments". Builds and settles the preset's sample, starts the drum, then runs STEPS steps
-// at tolerance 1e-4 and a 1000-sweep cap, and prints per step the averages of the step_report
+// at tolerance 1e-4 and a 1000-sweep cap with plain Gauss-Seidel (numerics.solver=nlgs; another
+// solver by numerics.solver=NAME), and prints per step the averages of the step_report
 // counters (wall, solve, reduction, internal checks, detection, prepare; sweeps, unlocks, re-solves).
 //
 //   cdbcm_mill_steps PRESET cells|rigid STEPS [D_CELL] [GROUP.KEY=VALUE ...]
@@ -189,6 +190,9 @@ int main(int argc, char** argv) {
     mill::mill_config c = mill::preset(argv[1]);
     c.numerics.tolerance = 1e-4;
     c.numerics.max_iterations = 1000;
+    // The reference solve unless numerics.solver=... is given: every measurement of
+    // docs/performance.md compares against it (cdbcm-mill's default is "focused").
+    c.numerics.solver = "nlgs";
     c.numerics.fragments = argv[2];
     const long steps = std::atol(argv[3]);
     if (steps <= 0) throw input_error("STEPS", std::string("must be a positive integer, got ") + argv[3]);

@@ -209,12 +209,15 @@ TEST_CASE("demo: small drum at the paper's Froude number, tens of pentagons, a f
   CHECK(c.numerics.max_iterations == 1000);
   CHECK(c.numerics.fragments == "rigid");
   CHECK(c.numerics.sweep == "shuffled");
+  CHECK(c.numerics.solver == "focused");
 }
 
 TEST_CASE("numerics.sweep names one of the shipped orders") {
   mill_config c;
   for (const auto name : cdbcm::solver::sweep::sweep_kind_names) {
     c.numerics.sweep = std::string(name);
+    // The default solver's passes are serial: the parallel order goes with plain Gauss-Seidel.
+    c.numerics.solver = name == "partitioned" ? "nlgs" : "focused";
     CHECK_NOTHROW(c.validate());
   }
   c.numerics.sweep = "random";
@@ -228,6 +231,10 @@ TEST_CASE(
     "mixing or focused passes with it") {
   mill_config c;
   c.numerics.sweep = "partitioned";
+  // The default solver, "focused", is serial: refused with the parallel order, naming the fix.
+  CHECK(field_of_error(c) == "numerics.solver");
+  CHECK(contains(validation_error(c), "set numerics.solver = \"nlgs\""));
+  c.numerics.solver = "nlgs";
   CHECK_NOTHROW(c.validate());
   c.numerics.sweep_parts = 0;
   CHECK(field_of_error(c) == "numerics.sweep_parts");
@@ -243,7 +250,7 @@ TEST_CASE(
   CHECK(contains(validation_error(c), "partitioned"));
   c.numerics.solver = "focused";
   CHECK(field_of_error(c) == "numerics.solver");
-  CHECK(contains(validation_error(c), "focused passes"));
+  CHECK(contains(validation_error(c), "serial order"));
   c.numerics.sweep = "shuffled_per_step";
   CHECK_NOTHROW(c.validate());
   c.numerics.solver = "anderson";

@@ -149,8 +149,12 @@ struct numerics_config {
   /// branches they found; solver/subspace_solve.hpp) or "anderson" (Gauss-Seidel sweeps mixed by
   /// Anderson acceleration over the last 5; solver/anderson_acceleration.hpp) or "focused"
   /// (Gauss-Seidel sweeps with extra passes over the points that carry the residual;
-  /// solver/focused_passes.hpp).
-  std::string solver = "nlgs";
+  /// solver/focused_passes.hpp). The default since 2026-12-24 is "focused": on the demo its
+  /// breakage statistics agree with Gauss-Seidel converged to the tolerance (a cap of 20 000
+  /// sweeps), where "nlgs" at the default cap does not (the tension share of the events, 4.5
+  /// scatter units off), at half the time (docs/validation.md, "The mill's default solve"). The
+  /// library's own default (solver::solver_parameters::method) stays nlgs, the reference.
+  std::string solver = "focused";
   /// With solver "focused": at most this many passes over the chosen points after a checked sweep
   /// (solver::solver_parameters::focus_sweeps).
   int focus_sweeps = 100;
@@ -482,8 +486,9 @@ inline void mill_config::validate() const {
   if (sweep_kind == solver::sweep::sweep_kind::partitioned && numerics.solver == "focused")
     throw input_error(
         "numerics.solver",
-        "focused passes follow the sweeps of one serial order and numerics.sweep = \"partitioned\" "
-        "is a parallel one: use \"nlgs\" or \"subspace\" with it, or a serial sweep");
+        "\"focused\" (the default) follows the sweeps of one serial order and numerics.sweep = "
+        "\"partitioned\" is a parallel one: set numerics.solver = \"nlgs\" (or \"subspace\") with it, "
+        "or a serial sweep");
 
   detail::check_int("output.samples", output.samples, 1, 1000000000);
   check_non_negative("output.vtk_interval", output.vtk_interval, "s");
