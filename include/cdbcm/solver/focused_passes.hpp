@@ -34,6 +34,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -103,6 +104,11 @@ class focused_passes {
   /// Streams the chosen points are dealt into (the file comment). Measured on the flowing bed,
   /// 2 000 steps each: 21.0 ns per pass visit in storage order, 17.6 with 2 streams, 17.3 with 4.
   static constexpr std::size_t interleave_ways = 4;
+  /// Over-relaxation can make Gauss-Seidel cycle on a frictional problem (docs/theory.md,
+  /// "Focused passes"). So the passes are over-relaxed (focus_relaxation) only while the solve
+  /// progresses: once the largest |dU|^2 at a selection has not fallen below its smallest value so
+  /// far for stall_sweeps sweeps, the rest of the solve takes `relaxation` (plain passes).
+  static constexpr int stall_sweeps = 100;
 
   /// After a checked sweep that did not converge, sweeps_between sweeps or more after the previous
   /// selection: choose the points and sweep them.
@@ -118,6 +124,12 @@ class focused_passes {
     for (const std::uint32_t a : swept) largest = std::max(largest, work_.point_change[a]);
     if (!(largest > 0)) return;
     const double bound = params_.focus_threshold * largest;
+    if (largest < smallest_) {
+      smallest_ = largest;
+      smallest_at_ = sweep;
+    } else if (sweep - smallest_at_ >= stall_sweeps) {
+      pass_.relax = params_.relaxation;  // stalled: plain passes for the rest of the solve
+    }
     index_bodies(swept);
     focus_.chosen.assign(rows_.size(), 0);
     focus_.hot.clear();
@@ -201,6 +213,8 @@ class focused_passes {
   focus_workspace& focus_;
   nlgs_pass<Law> pass_;
   int last_ = -sweeps_between;  // the sweep after which the last selection was made
+  double smallest_ = std::numeric_limits<double>::infinity();  // the smallest largest |dU|^2 so far
+  int smallest_at_ = 0;                                        // the sweep it was measured at
 };
 
 }  // namespace detail
