@@ -21,8 +21,9 @@
 // two-point problem whose Gauss-Seidel error shrinks by 1/(1 + m/M) per pass, so its impulses
 // grow by a nearly constant amount per pass for about M/m passes; R <- w R* + (1 - w) R_old
 // extrapolates that growth (successive over-relaxation, whose fixed point is Gauss-Seidel's: R =
-// R* there). The iterate may leave the law's admissible set between passes, never at the end: the
-// full sweeps keep `relaxation` (1), and a solve ends on a checked full sweep. And the order of the
+// R* there), as long as the solve progresses (stall_sweeps: a frictional problem can cycle under
+// over-relaxation). The iterate may leave the law's admissible set between passes, never at the
+// end: the full sweeps keep `relaxation` (1), and a solve ends on a checked full sweep. And the order of the
 // chosen points, storage order dealt into interleave_ways streams (the 1st, the (n/4+1)th, ...):
 // points that follow each other in storage share their bodies (the two points of a side-side
 // contact), so in plain storage order each visit waits for the velocity the previous one wrote;
