@@ -36,6 +36,14 @@ double visits(const solver::solve_report& r) {
   return static_cast<double>(r.iterations) * (r.active_points - r.parked_points) +
          static_cast<double>(r.focus_visits);
 }
+
+/// Natural-map error (relative to |q|) of sim's current impulses on the exported problem sp.
+double error_on(const solver::step_problem& sp, const simulation<>& sim) {
+  std::vector<laws::impulse2> r(sp.problem.contacts());
+  for (std::size_t k = 0; k < r.size(); ++k)
+    r[k] = {sim.contacts()[sp.row[k]].r_t, sim.contacts()[sp.row[k]].r_n};
+  return solver::natural_map_error(sp.problem, r);
+}
 }  // namespace
 
 TEST_SUITE("solver/focused") {
@@ -58,13 +66,7 @@ TEST_SUITE("solver/focused") {
     const solver::delassus_problem& p = problems[0].problem;
     REQUIRE(problems[1].problem.contacts() == p.contacts());
     for (std::size_t c = 0; c < p.contacts(); ++c) CHECK(problems[1].problem.q[c].n == p.q[c].n);
-    const auto error_of = [&](const simulation<>& sim) {
-      std::vector<laws::impulse2> r(p.contacts());
-      for (std::size_t k = 0; k < r.size(); ++k)
-        r[k] = {sim.contacts()[problems[0].row[k]].r_t, sim.contacts()[problems[0].row[k]].r_n};
-      return solver::natural_map_error(p, r);
-    };
-    const double e_gs = error_of(reference), e_fo = error_of(focused);
+    const double e_gs = error_on(problems[0], reference), e_fo = error_on(problems[0], focused);
     MESSAGE("visits: nlgs " << visits(gs.solve) << " in " << gs.solve.iterations << " sweeps, focused "
                             << visits(fo.solve) << " in " << fo.solve.iterations << " sweeps and "
                             << fo.solve.focus_visits << " pass visits; natural-map error " << e_gs << " and "
@@ -99,14 +101,7 @@ TEST_SUITE("solver/focused") {
     REQUIRE(problems.size() == 2);
     REQUIRE(a.solve.converged);
     REQUIRE(b.solve.converged);
-    const solver::delassus_problem& p = problems[0].problem;
-    const auto error_of = [&](const simulation<>& sim) {
-      std::vector<laws::impulse2> r(p.contacts());
-      for (std::size_t k = 0; k < r.size(); ++k)
-        r[k] = {sim.contacts()[problems[0].row[k]].r_t, sim.contacts()[problems[0].row[k]].r_n};
-      return solver::natural_map_error(p, r);
-    };
-    const double e_a = error_of(plain), e_b = error_of(relaxed);
+    const double e_a = error_on(problems[0], plain), e_b = error_on(problems[0], relaxed);
     MESSAGE("visits: w = 1 " << visits(a.solve) << ", w = 1.3 " << visits(b.solve) << "; natural-map error "
                              << e_a << " and " << e_b);
     // Measured: 3.23e5 against 3.02e5 visits, errors 0.0085 and 0.0075 (1.96e5 with the passes
