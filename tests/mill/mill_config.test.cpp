@@ -277,9 +277,10 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 46);
-  CHECK(keys.size() == 46);
+  CHECK(count == 47);
+  CHECK(keys.size() == 47);
   CHECK(keys.count("numerics.focus_relaxation") == 1);
+  CHECK(keys.count("numerics.focus_order") == 1);
   CHECK(keys.count("numerics.relock_steps") == 1);
   CHECK(keys.count("numerics.sweep") == 1);
   CHECK(keys.count("material.drift_correction") == 1);
@@ -370,6 +371,10 @@ TEST_CASE("integer fields out of range") {
   c.numerics.focus_relaxation = 2;  // successive over-relaxation diverges at w >= 2
   CHECK(field_of_error(c) == "numerics.focus_relaxation");
   CHECK(contains(validation_error(c), "(0, 2)"));
+  c = {};
+  c.numerics.focus_order = "random";
+  CHECK(field_of_error(c) == "numerics.focus_order");
+  CHECK(contains(validation_error(c), "\"random\""));
   c = {};
   c.output.samples = 0;
   CHECK(field_of_error(c) == "output.samples");

@@ -114,6 +114,41 @@ TEST_SUITE("solver/focused") {
     for (const auto& c : relaxed.contacts()) CHECK(c.r_n >= 0);
   }
 
+  TEST_CASE("passes in every order the option offers solve the heavy column to errors of the same size") {
+    // The order of the passes changes which admissible impulses a hyperstatic packing ends with
+    // (docs/validation.md, "The order of the focused passes"), not whether the solve converges:
+    // each order still ends on a plain sweep and meets the same test.
+    std::vector<solver::step_problem> problems;
+    const auto keep = [&problems](const solver::step_problem& p) { problems.push_back(p); };
+    auto reference = row_and_heavy_column(solver::solver_method::nlgs);
+    reference.contact_solver().on_problem = keep;
+    const step_report gs = reference.step();
+    REQUIRE(gs.solve.converged);
+    const double e_gs = error_on(problems[0], reference);
+    for (const solver::focus_order order :
+         {solver::focus_order::interleaved, solver::focus_order::alternating, solver::focus_order::flipped,
+          solver::focus_order::per_selection, solver::focus_order::sweep, solver::focus_order::blocks,
+          solver::focus_order::cycled}) {
+      CAPTURE(static_cast<int>(order));
+      auto sim = row_and_heavy_column(solver::solver_method::focused);
+      auto params = sim.parameters();
+      params.solver.focus_pass_order = order;
+      sim.set_solver_parameters(params.solver);
+      const step_report r = sim.step();
+      REQUIRE(r.solve.converged);
+      const double e = error_on(problems[0], sim);
+      MESSAGE("order " << static_cast<int>(order) << ": " << visits(r.solve) << " visits, natural-map error "
+                       << e);
+      CHECK(r.solve.focus_visits > 0);
+      // Measured: 0.18-0.23 of Gauss-Seidel's 1.71e6 visits, 0.31 for alternating (each reversal
+      // undoes part of what the previous pass carried down the column).
+      CHECK(visits(r.solve) < 0.4 * visits(gs.solve));
+      CHECK(e < 1.5 * e_gs);
+      CHECK(e_gs < 1.5 * e);
+      for (const auto& c : sim.contacts()) CHECK(c.r_n >= 0);
+    }
+  }
+
   TEST_CASE("focused passes need a serial sweep order and valid settings, named by field") {
     auto params = testing::analytic_parameters(1e-3);
     params.solver.method = solver::solver_method::focused;

@@ -24,6 +24,7 @@
 #include <type_traits>
 
 #include "cdbcm/error.hpp"
+#include "cdbcm/solver/parameters.hpp"
 #include "cdbcm/solver/sweep/selectable.hpp"
 
 namespace cdbcm::mill {
@@ -164,6 +165,12 @@ struct numerics_config {
   /// With solver "focused": the passes' over-relaxation, in (0, 2)
   /// (solver::solver_parameters::focus_relaxation).
   double focus_relaxation = 1.3;
+  /// With solver "focused": the order of the passes over the chosen points, one of
+  /// solver::focus_order_names: "interleaved" (storage order dealt into four streams, the fastest),
+  /// "alternating", "flipped", "per_selection", "sweep", "cycled" or "blocks"
+  /// (solver::focus_order). "cycled" matches converged Gauss-Seidel's failure modes, at 1.4 times
+  /// the default's cost (docs/validation.md, "The order of the focused passes").
+  std::string focus_order = "interleaved";
   /// The order in which Gauss-Seidel visits the points in each sweep, one of
   /// solver::sweep::sweep_kind_names (solver/sweep/selectable.hpp): "shuffled" (the paper-run
   /// default, a fresh random permutation every sweep), "forward", "alternating", "block_shuffled"
@@ -256,6 +263,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "focus_sweeps", c.numerics.focus_sweeps);
   visit("numerics", "focus_threshold", c.numerics.focus_threshold);
   visit("numerics", "focus_relaxation", c.numerics.focus_relaxation);
+  visit("numerics", "focus_order", c.numerics.focus_order);
   visit("numerics", "sweep", c.numerics.sweep);
   visit("numerics", "sweep_block", c.numerics.sweep_block);
   visit("numerics", "sweep_parts", c.numerics.sweep_parts);
@@ -477,6 +485,13 @@ inline void mill_config::validate() const {
   detail::check_positive("numerics.focus_threshold", numerics.focus_threshold, "");
   detail::check_unit_interval("numerics.focus_threshold", numerics.focus_threshold);
   detail::check("numerics.focus_relaxation", numerics.focus_relaxation, 0, true, 2, true, "");
+  if (!solver::parse_focus_order(numerics.focus_order)) {
+    std::string names;
+    for (const std::string_view n : solver::focus_order_names)
+      names += (names.empty() ? "\"" : ", \"") + std::string(n) + "\"";
+    throw input_error("numerics.focus_order",
+                      "must be one of " + names + ", got \"" + numerics.focus_order + "\"");
+  }
   detail::check_int("numerics.park_open", numerics.park_open, 0, 1);
   detail::check_int("numerics.sweep_threads", numerics.sweep_threads, 0, 4096);
   if (sweep_kind == solver::sweep::sweep_kind::partitioned && numerics.solver == "anderson")

@@ -11,10 +11,14 @@
 // |dU|^2, the quantity of the convergence test, the points with
 //     |dU_a|^2 >= focus_threshold * max_b |dU_b|^2
 // and every point that shares a movable body with one of them (so that a chain's neighbours move
-// with it; walls and drums do not join) are swept focus_sweeps more times, in storage order, before
-// the next full sweep. The passes are Gauss-Seidel visits like the others (the same local solves,
-// the same law), so a converged solution is the same problem's solution; only where the work goes
-// changes. Convergence is still decided by a full checked sweep.
+// with it; walls and drums do not join) are swept focus_sweeps more times before the next full
+// sweep, in storage order dealt into streams (below) or as params.focus_pass_order says. The
+// passes are Gauss-Seidel visits like the others (the same local solves, the same law), so a
+// converged solution is the same problem's solution; only where the work goes changes.
+// Convergence is still decided by a full checked sweep. Which of a hyperstatic packing's solutions
+// the solve ends with does depend on the order of the passes: a fixed order carries a load along a
+// chain coherently and settles its indeterminate part where that order puts it, a drawn one
+// spreads it as random Gauss-Seidel does (docs/validation.md, "The order of the focused passes").
 //
 // Two things make a pass cheaper than a sweep's visits to the same points. Over-relaxation
 // (focus_relaxation, w = 1.3): a ball of mass M pressing a pentagon of mass m against the wall is a
@@ -40,6 +44,7 @@
 #include <vector>
 
 #include "cdbcm/laws/concepts.hpp"
+#include "cdbcm/random.hpp"
 #include "cdbcm/solver/contact_row.hpp"
 #include "cdbcm/solver/nlgs.hpp"
 #include "cdbcm/solver/parameters.hpp"
@@ -53,14 +58,18 @@ struct focus_workspace {
   std::vector<std::uint32_t> body_start;  ///< CSR offsets of the swept points by movable body
   std::vector<std::uint32_t> body_point;  ///< the swept points of each body
   std::vector<std::uint8_t> chosen;       ///< per row: already in `hot`
-  std::vector<std::uint32_t> sequence;    ///< `hot` in the order of the passes (interleaved)
+  std::vector<std::uint32_t> sequence;    ///< `hot` in the order of the passes
+  std::vector<std::uint32_t> reversed;    ///< `sequence` backwards (focus_order::alternating)
+  std::vector<std::uint32_t> blocks;      ///< the blocks' order (focus_order::blocks)
+  std::vector<std::uint32_t> cycle;       ///< the orders of focus_order::cycled, one after another
   std::uint64_t visits = 0;               ///< visits of the passes in the current solve
 };
 
 namespace detail {
 
-/// nlgs_solve's hooks for the focused passes (the file comment).
-template <class Law>
+/// nlgs_solve's hooks for the focused passes (the file comment); `order` is the solve's sweep order,
+/// which arranges the passes for focus_order::sweep and per_selection.
+template <class Law, class Sweep>
 class focused_passes {
  public:
   /// The sweep order is drawn as the reference's.
@@ -73,13 +82,14 @@ class focused_passes {
   /// passes' own.
   focused_passes(std::span<contact_row> rows, std::span<const typename Law::point_state> states,
                  std::span<laws::contact_status> status, std::span<body::body_velocity> bodies,
-                 const Law& law, double theta_h, double time_step, const solver_parameters& params,
-                 nlgs_workspace& work, focus_workspace& focus)
+                 const Law& law, Sweep& order, double theta_h, double time_step,
+                 const solver_parameters& params, nlgs_workspace& work, focus_workspace& focus)
       : rows_(rows),
         bodies_(bodies),
         params_(params),
         work_(work),
         focus_(focus),
+        order_(order),
         pass_{rows,
               states,
               status,
@@ -105,6 +115,10 @@ class focused_passes {
   /// Streams the chosen points are dealt into (the file comment). Measured on the flowing bed,
   /// 2 000 steps each: 21.0 ns per pass visit in storage order, 17.6 with 2 streams, 17.3 with 4.
   static constexpr std::size_t interleave_ways = 4;
+  /// Orders drawn per selection by focus_order::cycled.
+  static constexpr std::size_t cycle_orders = 4;
+  /// Consecutive chosen points per block of focus_order::blocks.
+  static constexpr std::size_t block_points = 16;
   /// Over-relaxation can make Gauss-Seidel cycle on a frictional problem (docs/theory.md,
   /// "Focused passes"). So the passes are over-relaxed (focus_relaxation) only while the solve
   /// progresses: once the largest |dU|^2 at a selection has not fallen below its smallest value so
@@ -145,8 +159,34 @@ class focused_passes {
             add(focus_.body_point[p]);
     }
     std::sort(focus_.hot.begin(), focus_.hot.end());
-    deal_out(focus_.hot, focus_.sequence);
-    const std::span<const std::uint32_t> hot(focus_.sequence);
+    const focus_order kind = params_.focus_pass_order;
+    if (kind == focus_order::sweep || kind == focus_order::per_selection || kind == focus_order::blocks)
+      focus_.sequence.assign(focus_.hot.begin(), focus_.hot.end());
+    if (kind == focus_order::cycled) {
+      focus_.cycle.resize(cycle_orders * focus_.hot.size());
+      for (std::size_t c = 0; c < cycle_orders; ++c) {
+        const std::span<std::uint32_t> one(focus_.cycle.data() + c * focus_.hot.size(), focus_.hot.size());
+        std::copy(focus_.hot.begin(), focus_.hot.end(), one.begin());
+        order_.arrange(one, passes_++);
+      }
+    }
+    if (kind == focus_order::blocks) {
+      focus_.blocks.resize((focus_.hot.size() + block_points - 1) / block_points);
+      for (std::size_t b = 0; b < focus_.blocks.size(); ++b) focus_.blocks[b] = static_cast<std::uint32_t>(b);
+    } else
+      deal_out(focus_.hot, focus_.sequence);
+    const std::span<std::uint32_t> hot(focus_.sequence);
+    if (kind == focus_order::per_selection) order_.arrange(hot, passes_++);
+    if (kind == focus_order::alternating)
+      focus_.reversed.assign(focus_.sequence.rbegin(), focus_.sequence.rend());
+    if (kind == focus_order::flipped) {
+      // The coin comes from the selection itself (FNV-style hash of the chosen indices and the
+      // sweep, mixed by splitmix64), so a resumed run draws the same coins without saved state.
+      std::uint64_t h = static_cast<std::uint64_t>(sweep) * 0x9E3779B97F4A7C15ull;
+      for (const std::uint32_t a : focus_.hot) h = (h ^ a) * 0x100000001B3ull;
+      std::uint64_t state = h;
+      if (cdbcm::splitmix64(state) & 1) std::reverse(focus_.sequence.begin(), focus_.sequence.end());
+    }
     // In groups of group_passes: the group's last pass measures the chosen points' |dU|^2 (the pass
     // before it records their velocities), and the passes stop once the largest has fallen below
     // the bound that chose them: the chosen points are then no further from convergence than the
@@ -161,7 +201,15 @@ class focused_passes {
         const bool last = k + 1 == group;
         const bool measure = last && group >= 2;
         const bool record = (k + 2 == group) || (last && record_last);
-        sums = pass_.template run<false>(hot, measure, record);
+        if (kind == focus_order::sweep) order_.arrange(hot, passes_++);
+        if (kind == focus_order::blocks) arrange_blocks();
+        const bool backward = kind == focus_order::alternating && ((done + k) % 2 == 1);
+        std::span<const std::uint32_t> visit(backward ? focus_.reversed : focus_.sequence);
+        if (kind == focus_order::cycled)
+          visit = std::span<const std::uint32_t>(
+              focus_.cycle.data() + static_cast<std::size_t>((done + k) % cycle_orders) * focus_.hot.size(),
+              focus_.hot.size());
+        sums = pass_.template run<false>(visit, measure, record);
       }
       done += group;
       if (group >= 2 && sums.max_change < bound) break;
@@ -180,6 +228,17 @@ class focused_passes {
     for (std::size_t k = 0; k < stride; ++k)
       for (std::size_t w = 0; w < interleave_ways; ++w)
         if (k + w * stride < n) out.push_back(sorted[k + w * stride]);
+  }
+
+  // focus_order::blocks: the blocks of block_points consecutive chosen points (in storage order)
+  // arranged by the solve's sweep order, written out into `sequence`.
+  void arrange_blocks() {
+    order_.arrange(std::span<std::uint32_t>(focus_.blocks), passes_++);
+    const std::size_t n = focus_.hot.size();
+    std::size_t k = 0;
+    for (const std::uint32_t b : focus_.blocks)
+      for (std::size_t p = b * block_points; p < std::min(n, (b + 1) * block_points); ++p)
+        focus_.sequence[k++] = focus_.hot[p];
   }
 
   void add(std::uint32_t a) {
@@ -212,7 +271,9 @@ class focused_passes {
   const solver_parameters& params_;
   nlgs_workspace& work_;
   focus_workspace& focus_;
+  Sweep& order_;
   nlgs_pass<Law> pass_;
+  int passes_ = 0;              // passes arranged by order_ in this solve (its `sweep` argument)
   int last_ = -sweeps_between;  // the sweep after which the last selection was made
   double smallest_ = std::numeric_limits<double>::infinity();  // the smallest largest |dU|^2 so far
   int smallest_at_ = 0;                                        // the sweep it was measured at
@@ -235,8 +296,8 @@ solve_report focused_solve(std::span<contact_row> rows, std::span<const typename
   solve_report r =
       nlgs_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h, time_step, params,
                              impulse_floor, velocity_floor, work,
-                             detail::focused_passes<Law>(rows, states, status, bodies, law, theta_h,
-                                                         time_step, params, work, focus));
+                             detail::focused_passes<Law, Sweep>(rows, states, status, bodies, law, order,
+                                                                theta_h, time_step, params, work, focus));
   r.focus_visits = focus.visits;
   return r;
 }

@@ -1,8 +1,11 @@
 #pragma once
 // Runtime parameters of the nonlinear Gauss-Seidel solver and what one solve reports.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
+#include <string_view>
 
 #include "cdbcm/error.hpp"
 
@@ -42,6 +45,43 @@ enum class solver_method : std::uint8_t {
   focused,
 };
 
+/// The order of the focused passes over their points (solver/focused_passes.hpp).
+enum class focus_order : std::uint8_t {
+  /// Storage order dealt into four streams, so that consecutive visits touch different bodies (the
+  /// fastest visits); the same order in every pass.
+  interleaved,
+  /// The same, reversed on every other pass (symmetric Gauss-Seidel): the two points of a side
+  /// take turns at being visited first.
+  alternating,
+  /// Interleaved, forwards or backwards by a coin drawn per selection from the chosen points
+  /// themselves (a hash of their indices and the sweep), the same in every pass of the selection.
+  flipped,
+  /// Arranged once per selection by the solve's sweep order (with the shuffled default, a random
+  /// permutation), then the same in every pass of that selection.
+  per_selection,
+  /// Arranged before every pass by the solve's sweep order, as it arranges a sweep (with the
+  /// shuffled default, a fresh random permutation per pass).
+  sweep,
+  /// Four orders arranged per selection by the solve's sweep order (with the shuffled default, four
+  /// random permutations), taken in turn by the passes: a fresh order at every pass of a cycle of
+  /// four, at a quarter of the arranging of `sweep` when a selection has many passes.
+  cycled,
+  /// Storage order cut into blocks of 16 consecutive points, the blocks arranged before every pass
+  /// by the solve's sweep order: a drawn order at the scale of a chain, storage order within.
+  blocks,
+};
+
+/// The names of focus_order's values, in the enum's order (numerics.focus_order in cdbcm-mill).
+inline constexpr std::array<std::string_view, 7> focus_order_names{
+    "interleaved", "alternating", "flipped", "per_selection", "sweep", "cycled", "blocks"};
+
+/// The focus_order named `name`, or nothing.
+inline std::optional<focus_order> parse_focus_order(std::string_view name) {
+  for (std::size_t k = 0; k < focus_order_names.size(); ++k)
+    if (focus_order_names[k] == name) return static_cast<focus_order>(k);
+  return std::nullopt;
+}
+
 /// Convergence of nonlinear Gauss-Seidel. The max test catches a newly created, under-resolved
 /// contact that the mean would hide (the "newcomer" problem of quadratic norms).
 struct solver_parameters {
@@ -64,6 +104,8 @@ struct solver_parameters {
   /// over-relaxation); the full sweeps keep `relaxation`, so every solve still ends on a plain
   /// Gauss-Seidel sweep. 1.3, chosen by measurement (docs/performance.md, "Over-relaxed passes").
   double focus_relaxation = 1.3;
+  /// Method focused: the order of the passes over the chosen points (focus_order).
+  focus_order focus_pass_order = focus_order::interleaved;
   /// Whether open points with no impulse that are not closing are held out of a serial sweep and
   /// checked at every checked sweep instead (solver/open_parking.hpp; exact: a parked point the law
   /// asks an impulse of rejoins the sweep). With a parallel sweep order the parts are cut from the
