@@ -4,6 +4,8 @@
 // without reading the source.
 
 #include <cmath>
+#include <cstddef>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -51,6 +53,17 @@ inline void require_non_negative(std::string_view field, double value) {
   require_finite(field, value);
   if (!(value >= 0))
     throw input_error(std::string(field), "must be >= 0, got " + detail::format_value(value));
+}
+
+/// The index of `text` in `names`; throws input_error(field, ...) listing the names otherwise
+/// (the choices of a string-valued setting: a sweep order, a pass order).
+inline std::size_t require_one_of(std::string_view field, std::span<const std::string_view> names,
+                                  std::string_view text) {
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (names[k] == text) return k;
+  std::string known;
+  for (const std::string_view n : names) known += (known.empty() ? "\"" : ", \"") + std::string(n) + "\"";
+  throw input_error(std::string(field), "must be one of " + known + ", got \"" + std::string(text) + "\"");
 }
 
 /// Throws unless lo <= value <= hi (and finite).

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "cdbcm/error.hpp"
@@ -125,6 +126,7 @@ TEST_SUITE("solver/focused") {
     const step_report gs = reference.step();
     REQUIRE(gs.solve.converged);
     const double e_gs = error_on(problems[0], reference);
+    std::map<solver::focus_order, double> visits_of;
     for (const solver::focus_order order :
          {solver::focus_order::interleaved, solver::focus_order::alternating, solver::focus_order::flipped,
           solver::focus_order::per_selection, solver::focus_order::sweep, solver::focus_order::blocks,
@@ -140,6 +142,7 @@ TEST_SUITE("solver/focused") {
       MESSAGE("order " << static_cast<int>(order) << ": " << visits(r.solve) << " visits, natural-map error "
                        << e);
       CHECK(r.solve.focus_visits > 0);
+      visits_of[order] = visits(r.solve);
       // Measured: 0.18-0.23 of Gauss-Seidel's 1.71e6 visits, 0.31 for alternating (each reversal
       // undoes part of what the previous pass carried down the column).
       CHECK(visits(r.solve) < 0.4 * visits(gs.solve));
@@ -147,6 +150,10 @@ TEST_SUITE("solver/focused") {
       CHECK(e_gs < 1.5 * e);
       for (const auto& c : sim.contacts()) CHECK(c.r_n >= 0);
     }
+    // The option reaches the passes: reversing the order at every pass costs visits (measured
+    // 5.31e5 against 3.02e5 interleaved), as on the mill's bed (docs/performance.md, "The order
+    // of the passes").
+    CHECK(visits_of[solver::focus_order::alternating] > 1.3 * visits_of[solver::focus_order::interleaved]);
   }
 
   TEST_CASE("focused passes need a serial sweep order and valid settings, named by field") {

@@ -485,13 +485,7 @@ inline void mill_config::validate() const {
   detail::check_positive("numerics.focus_threshold", numerics.focus_threshold, "");
   detail::check_unit_interval("numerics.focus_threshold", numerics.focus_threshold);
   detail::check("numerics.focus_relaxation", numerics.focus_relaxation, 0, true, 2, true, "");
-  if (!solver::parse_focus_order(numerics.focus_order)) {
-    std::string names;
-    for (const std::string_view n : solver::focus_order_names)
-      names += (names.empty() ? "\"" : ", \"") + std::string(n) + "\"";
-    throw input_error("numerics.focus_order",
-                      "must be one of " + names + ", got \"" + numerics.focus_order + "\"");
-  }
+  solver::parse_focus_order(numerics.focus_order, "numerics.focus_order");
   detail::check_int("numerics.park_open", numerics.park_open, 0, 1);
   detail::check_int("numerics.sweep_threads", numerics.sweep_threads, 0, 4096);
   if (sweep_kind == solver::sweep::sweep_kind::partitioned && numerics.solver == "anderson")

@@ -68,7 +68,7 @@ struct focus_workspace {
 namespace detail {
 
 /// nlgs_solve's hooks for the focused passes (the file comment); `order` is the solve's sweep order,
-/// which arranges the passes for focus_order::sweep and per_selection.
+/// which arranges the passes of the drawn focus_orders (per_selection, sweep, cycled, blocks).
 template <class Law, class Sweep>
 class focused_passes {
  public:
@@ -159,34 +159,7 @@ class focused_passes {
             add(focus_.body_point[p]);
     }
     std::sort(focus_.hot.begin(), focus_.hot.end());
-    const focus_order kind = params_.focus_pass_order;
-    if (kind == focus_order::sweep || kind == focus_order::per_selection || kind == focus_order::blocks)
-      focus_.sequence.assign(focus_.hot.begin(), focus_.hot.end());
-    if (kind == focus_order::cycled) {
-      focus_.cycle.resize(cycle_orders * focus_.hot.size());
-      for (std::size_t c = 0; c < cycle_orders; ++c) {
-        const std::span<std::uint32_t> one(focus_.cycle.data() + c * focus_.hot.size(), focus_.hot.size());
-        std::copy(focus_.hot.begin(), focus_.hot.end(), one.begin());
-        order_.arrange(one, passes_++);
-      }
-    }
-    if (kind == focus_order::blocks) {
-      focus_.blocks.resize((focus_.hot.size() + block_points - 1) / block_points);
-      for (std::size_t b = 0; b < focus_.blocks.size(); ++b) focus_.blocks[b] = static_cast<std::uint32_t>(b);
-    } else
-      deal_out(focus_.hot, focus_.sequence);
-    const std::span<std::uint32_t> hot(focus_.sequence);
-    if (kind == focus_order::per_selection) order_.arrange(hot, passes_++);
-    if (kind == focus_order::alternating)
-      focus_.reversed.assign(focus_.sequence.rbegin(), focus_.sequence.rend());
-    if (kind == focus_order::flipped) {
-      // The coin comes from the selection itself (FNV-style hash of the chosen indices and the
-      // sweep, mixed by splitmix64), so a resumed run draws the same coins without saved state.
-      std::uint64_t h = static_cast<std::uint64_t>(sweep) * 0x9E3779B97F4A7C15ull;
-      for (const std::uint32_t a : focus_.hot) h = (h ^ a) * 0x100000001B3ull;
-      std::uint64_t state = h;
-      if (cdbcm::splitmix64(state) & 1) std::reverse(focus_.sequence.begin(), focus_.sequence.end());
-    }
+    lay_out(params_.focus_pass_order, sweep);
     // In groups of group_passes: the group's last pass measures the chosen points' |dU|^2 (the pass
     // before it records their velocities), and the passes stop once the largest has fallen below
     // the bound that chose them: the chosen points are then no further from convergence than the
@@ -201,20 +174,12 @@ class focused_passes {
         const bool last = k + 1 == group;
         const bool measure = last && group >= 2;
         const bool record = (k + 2 == group) || (last && record_last);
-        if (kind == focus_order::sweep) order_.arrange(hot, passes_++);
-        if (kind == focus_order::blocks) arrange_blocks();
-        const bool backward = kind == focus_order::alternating && ((done + k) % 2 == 1);
-        std::span<const std::uint32_t> visit(backward ? focus_.reversed : focus_.sequence);
-        if (kind == focus_order::cycled)
-          visit = std::span<const std::uint32_t>(
-              focus_.cycle.data() + static_cast<std::size_t>((done + k) % cycle_orders) * focus_.hot.size(),
-              focus_.hot.size());
-        sums = pass_.template run<false>(visit, measure, record);
+        sums = pass_.template run<false>(pass_order(params_.focus_pass_order, done + k), measure, record);
       }
       done += group;
       if (group >= 2 && sums.max_change < bound) break;
     }
-    focus_.visits += static_cast<std::uint64_t>(done) * hot.size();
+    focus_.visits += static_cast<std::uint64_t>(done) * focus_.hot.size();
   }
 
  private:
@@ -230,15 +195,76 @@ class focused_passes {
         if (k + w * stride < n) out.push_back(sorted[k + w * stride]);
   }
 
-  // focus_order::blocks: the blocks of block_points consecutive chosen points (in storage order)
-  // arranged by the solve's sweep order, written out into `sequence`.
-  void arrange_blocks() {
-    order_.arrange(std::span<std::uint32_t>(focus_.blocks), passes_++);
+  // The selection's orders, from the chosen points `hot` in storage order (focus_order): what every
+  // pass of the selection shares, drawn once here.
+  void lay_out(focus_order kind, int sweep) {
     const std::size_t n = focus_.hot.size();
-    std::size_t k = 0;
-    for (const std::uint32_t b : focus_.blocks)
-      for (std::size_t p = b * block_points; p < std::min(n, (b + 1) * block_points); ++p)
-        focus_.sequence[k++] = focus_.hot[p];
+    switch (kind) {
+      case focus_order::interleaved:
+        deal_out(focus_.hot, focus_.sequence);
+        break;
+      case focus_order::alternating:
+        deal_out(focus_.hot, focus_.sequence);
+        focus_.reversed.assign(focus_.sequence.rbegin(), focus_.sequence.rend());
+        break;
+      case focus_order::flipped: {
+        deal_out(focus_.hot, focus_.sequence);
+        // The coin comes from the selection itself (FNV-style hash of the chosen indices and the
+        // sweep, mixed by splitmix64), so a resumed run draws the same coins without saved state.
+        std::uint64_t h = static_cast<std::uint64_t>(sweep) * 0x9E3779B97F4A7C15ull;
+        for (const std::uint32_t a : focus_.hot) h = (h ^ a) * 0x100000001B3ull;
+        if (cdbcm::splitmix64(h) & 1) std::reverse(focus_.sequence.begin(), focus_.sequence.end());
+        break;
+      }
+      case focus_order::per_selection:
+        focus_.sequence.assign(focus_.hot.begin(), focus_.hot.end());
+        order_.arrange(std::span<std::uint32_t>(focus_.sequence), passes_++);
+        break;
+      case focus_order::sweep:
+        focus_.sequence.assign(focus_.hot.begin(), focus_.hot.end());  // arranged before each pass
+        break;
+      case focus_order::cycled:
+        focus_.cycle.resize(cycle_orders * n);
+        for (std::size_t c = 0; c < cycle_orders; ++c) {
+          const std::span<std::uint32_t> one(focus_.cycle.data() + c * n, n);
+          std::copy(focus_.hot.begin(), focus_.hot.end(), one.begin());
+          order_.arrange(one, passes_++);
+        }
+        break;
+      case focus_order::blocks:
+        focus_.sequence.resize(n);  // written out before each pass
+        focus_.blocks.resize((n + block_points - 1) / block_points);
+        for (std::size_t b = 0; b < focus_.blocks.size(); ++b)
+          focus_.blocks[b] = static_cast<std::uint32_t>(b);
+        break;
+    }
+  }
+
+  // The points of pass number `pass` of the selection, in their order (arranged now where the
+  // order is drawn per pass).
+  std::span<const std::uint32_t> pass_order(focus_order kind, int pass) {
+    const std::size_t n = focus_.hot.size();
+    switch (kind) {
+      case focus_order::alternating:
+        return pass % 2 == 1 ? focus_.reversed : focus_.sequence;
+      case focus_order::sweep:
+        order_.arrange(std::span<std::uint32_t>(focus_.sequence), passes_++);
+        return focus_.sequence;
+      case focus_order::cycled:
+        return {focus_.cycle.data() + static_cast<std::size_t>(pass) % cycle_orders * n, n};
+      case focus_order::blocks: {
+        // The blocks of block_points consecutive chosen points (storage order within) in the order
+        // the solve's sweep order gives them.
+        order_.arrange(std::span<std::uint32_t>(focus_.blocks), passes_++);
+        std::size_t k = 0;
+        for (const std::uint32_t b : focus_.blocks)
+          for (std::size_t p = b * block_points; p < std::min(n, (b + 1) * block_points); ++p)
+            focus_.sequence[k++] = focus_.hot[p];
+        return focus_.sequence;
+      }
+      default:
+        return focus_.sequence;
+    }
   }
 
   void add(std::uint32_t a) {

@@ -4,7 +4,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <optional>
 #include <string_view>
 
 #include "cdbcm/error.hpp"
@@ -75,11 +74,10 @@ enum class focus_order : std::uint8_t {
 inline constexpr std::array<std::string_view, 7> focus_order_names{
     "interleaved", "alternating", "flipped", "per_selection", "sweep", "cycled", "blocks"};
 
-/// The focus_order named `name`, or nothing.
-inline std::optional<focus_order> parse_focus_order(std::string_view name) {
-  for (std::size_t k = 0; k < focus_order_names.size(); ++k)
-    if (focus_order_names[k] == name) return static_cast<focus_order>(k);
-  return std::nullopt;
+/// The focus_order named `text`; throws input_error(field, ...) listing the names otherwise.
+inline focus_order parse_focus_order(std::string_view text,
+                                     std::string_view field = "solver.focus_pass_order") {
+  return static_cast<focus_order>(require_one_of(field, focus_order_names, text));
 }
 
 /// Convergence of nonlinear Gauss-Seidel. The max test catches a newly created, under-resolved

@@ -46,11 +46,7 @@ inline std::string_view to_string(sweep_kind k) {
 
 /// The kind named `text`; throws input_error(field, ...) listing the names otherwise.
 inline sweep_kind parse_sweep_kind(std::string_view text, const std::string& field = "sweep") {
-  for (std::size_t k = 0; k < sweep_kind_names.size(); ++k)
-    if (text == sweep_kind_names[k]) return static_cast<sweep_kind>(k);
-  std::string known;
-  for (const auto n : sweep_kind_names) known += (known.empty() ? "\"" : ", \"") + std::string(n) + "\"";
-  throw input_error(field, "must be one of " + known + ", got \"" + std::string(text) + "\"");
+  return static_cast<sweep_kind>(require_one_of(field, sweep_kind_names, text));
 }
 
 /// One of the shipped orders, chosen at run time (models SweepOrder and ParallelSweepOrder).
