@@ -70,6 +70,18 @@ if(CDBCM_BUILD_APPS)
                    -DFILE=${PROJECT_SOURCE_DIR}/tests/data/fc2d/FrictionContactProblem00071.dat
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fc2d_start -P "${CMAKE_CURRENT_SOURCE_DIR}/cli/check_fc2d_start.cmake")
   set_tests_properties(fc2d/start PROPERTIES LABELS fc2d)
+  # The focused passes are the program's default; the row update alone means plain sweeps, and the
+  # two asked for together are refused, naming the option.
+  set(CDBCM_FC2D_2020 "${PROJECT_SOURCE_DIR}/tests/data/fc2d/fc2d_granularflowonwall_02020_00213.dat")
+  add_test(NAME fc2d/focused_by_default COMMAND cdbcm-fc2d "${CDBCM_FC2D_2020}")
+  set_tests_properties(fc2d/focused_by_default PROPERTIES LABELS fc2d
+                       PASS_REGULAR_EXPRESSION "02020_00213 +2020 +[0-9]+ .*focused passes: [1-9][0-9]* visits")
+  add_test(NAME fc2d/rows_mean_plain_sweeps COMMAND cdbcm-fc2d --update rows "${CDBCM_FC2D_2020}")
+  set_tests_properties(fc2d/rows_mean_plain_sweeps PROPERTIES LABELS fc2d
+                       FAIL_REGULAR_EXPRESSION "focused passes" PASS_REGULAR_EXPRESSION "02020_00213 +2020 +[0-9]+ ")
+  add_test(NAME fc2d/rows_with_passes_rejected COMMAND cdbcm-fc2d --update rows --focus-sweeps 5 "${CDBCM_FC2D_2020}")
+  set_tests_properties(fc2d/rows_with_passes_rejected PROPERTIES LABELS fc2d
+                       PASS_REGULAR_EXPRESSION "focus_sweeps.*incremental update")
   add_test(NAME fc2d/help COMMAND cdbcm-fc2d --help)
   set_tests_properties(fc2d/help PROPERTIES PASS_REGULAR_EXPRESSION "Usage: cdbcm-fc2d" LABELS fc2d)
   # tools/compare_siconos.py (side by side with Siconos' NSGS, docs/performance.md) on a

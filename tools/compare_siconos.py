@@ -6,8 +6,10 @@ For every repetition, one cdbcm-fc2d process solves every file, then one Python 
 SICONOS_FRICTION_2D_NSGS): cdbcm, Siconos, cdbcm, Siconos, ... so that both see the same
 background load of a shared machine and both start each repetition from a fresh process
 (cold caches alike); the per-file figure is the median over the repetitions. Both solve
-from zero impulses with the same tolerance and sweep cap; cdbcm sweeps in storage order by
-default (--cdbcm-options), the order of Siconos' NSGS.
+from zero impulses with the same tolerance and sweep cap; cdbcm runs with cdbcm-fc2d's own
+defaults unless --cdbcm-options says otherwise: sweeps in storage order, the order of Siconos'
+NSGS, with the focused passes over the contacts that carry the residual (--focus-sweeps 0
+for plain sweeps).
 
 Timing:
   cdbcm    the seconds cdbcm-fc2d prints for the solve (solver construction + sweeps +
@@ -212,7 +214,7 @@ def main():
                         help="sweep cap given to both solvers (default 10000)")
     parser.add_argument("--cdbcm-options", default="",
                         help="further options for cdbcm-fc2d, one string (default: none, cdbcm-fc2d's own "
-                             "defaults: storage order like Siconos' NSGS)")
+                             "defaults: storage order like Siconos' NSGS, with the focused passes)")
     parser.add_argument("--json", metavar="PATH", help="write the results to PATH")
     parser.add_argument("--keep-converted", metavar="DIR",
                         help="write the 2x2-block copies of CSparse files to DIR and keep them")

@@ -31,7 +31,16 @@
 namespace {
 
 struct arguments {
-  cdbcm::solver::delassus_nlgs_options options;
+  // The focused passes by default, as in cdbcm-mill (numerics.solver = "focused"): on the
+  // 2020-contact file they reach the tolerance in 74 sweeps and 145 sweep-equivalents against
+  // 806 sweeps without them (docs/performance.md, "cdbcm-fc2d's defaults"). The library's
+  // delassus_nlgs_options keeps 0, plain Gauss-Seidel, the reference.
+  static cdbcm::solver::delassus_nlgs_options focused_by_default() {
+    cdbcm::solver::delassus_nlgs_options o;
+    o.focus_sweeps = 100;
+    return o;
+  }
+  cdbcm::solver::delassus_nlgs_options options = focused_by_default();
   // Storage order by default, as Siconos' NSGS: on one recorded problem there is no drift of
   // directional bias over time steps to break, and the shuffled order costs sweeps (1068 against 806
   // on the 2020-contact file) and time (docs/performance.md, "Sweep orders").
@@ -72,7 +81,8 @@ std::optional<int> parse_arguments(int argc, char** argv, arguments& a) {
   app.add_option(
          "--focus-sweeps", a.options.focus_sweeps,
          "after every fifth sweep, at most this many passes over the contacts that carry the residual "
-         "and their neighbours (0: sweeps only; docs/theory.md, \"Focused passes\")")
+         "and their neighbours (0: sweeps only, plain Gauss-Seidel; docs/theory.md, \"Focused passes\"; "
+         "--update rows implies 0 unless this is given)")
       ->check(CLI::Range(0, 1'000'000));
   app.add_option(
          "--focus-threshold", a.options.focus_threshold,
@@ -109,6 +119,9 @@ std::optional<int> parse_arguments(int argc, char** argv, arguments& a) {
   }
   a.options.update = update == "rows" ? cdbcm::solver::velocity_update::row_recompute
                                       : cdbcm::solver::velocity_update::incremental;
+  // The passes need the incremental update: asking for the row update alone means plain sweeps;
+  // asking for both is refused below, by name.
+  if (update == "rows" && app.count("--focus-sweeps") == 0) a.options.focus_sweeps = 0;
   try {
     a.options.validate();
   } catch (const cdbcm::input_error& e) {

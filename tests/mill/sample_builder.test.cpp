@@ -211,7 +211,7 @@ TEST_CASE("the run's solver settings come from the config's numerics, the focuse
   c.numerics.focus_threshold = 0.125;
   c.numerics.focus_relaxation = 1.25;
   c.numerics.park_open = 0;
-  CHECK(mill::run_parameters(c).solver.focus_pass_order == solver::focus_order::interleaved);  // the default
+  CHECK(mill::run_parameters(c).solver.focus_pass_order == solver::focus_order::blocks);  // the default
   c.numerics.focus_order = "sweep";
   const simulation_parameters p = mill::run_parameters(c);
   CHECK(p.solver.method == solver::solver_method::focused);

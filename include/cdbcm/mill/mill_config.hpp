@@ -166,11 +166,12 @@ struct numerics_config {
   /// (solver::solver_parameters::focus_relaxation).
   double focus_relaxation = 1.3;
   /// With solver "focused": the order of the passes over the chosen points, one of
-  /// solver::focus_order_names: "interleaved" (storage order dealt into four streams, the fastest),
-  /// "alternating", "flipped", "per_selection", "sweep", "cycled" or "blocks"
-  /// (solver::focus_order). "cycled" matches converged Gauss-Seidel's failure modes, at 1.4 times
-  /// the default's cost (docs/validation.md, "The order of the focused passes").
-  std::string focus_order = "interleaved";
+  /// solver::focus_order_names: "blocks" (the default: blocks of 16 points drawn anew before every
+  /// pass), "interleaved" (storage order dealt into four streams, the fastest), "alternating",
+  /// "flipped", "per_selection", "sweep" or "cycled" (solver::focus_order). Over 12 seeds of the
+  /// demo "blocks" agrees with converged Gauss-Seidel on every breakage statistic, "interleaved"
+  /// grinds more, at two thirds of the cost (docs/validation.md, "Twelve seeds").
+  std::string focus_order = "blocks";
   /// The order in which Gauss-Seidel visits the points in each sweep, one of
   /// solver::sweep::sweep_kind_names (solver/sweep/selectable.hpp): "shuffled" (the paper-run
   /// default, a fresh random permutation every sweep), "forward", "alternating", "block_shuffled"

@@ -12,7 +12,9 @@
 //     |dU_a|^2 >= focus_threshold * max_b |dU_b|^2
 // and every point that shares a movable body with one of them (so that a chain's neighbours move
 // with it; walls and drums do not join) are swept focus_sweeps more times before the next full
-// sweep, in storage order dealt into streams (below) or as params.focus_pass_order says. The
+// sweep, in the order params.focus_pass_order says (by default blocks of 16 points in storage
+// order, the blocks drawn anew before every pass; storage order dealt into streams, below, is
+// the fastest). The
 // passes are Gauss-Seidel visits like the others (the same local solves, the same law), so a
 // converged solution is the same problem's solution; only where the work goes changes.
 // Convergence is still decided by a full checked sweep. Which of a hyperstatic packing's solutions

@@ -47,7 +47,10 @@ enum class solver_method : std::uint8_t {
 /// The order of the focused passes over their points (solver/focused_passes.hpp).
 enum class focus_order : std::uint8_t {
   /// Storage order dealt into four streams, so that consecutive visits touch different bodies (the
-  /// fastest visits); the same order in every pass.
+  /// fastest visits); the same order in every pass. 1.5 times faster than `blocks` on the flowing
+  /// bed, but over 12 seeds of the demo it grinds more than converged Gauss-Seidel (<d>/<d0> 2.0
+  /// and the tension share of the failures 4.0 units of the seed scatter off: docs/validation.md,
+  /// "Twelve seeds").
   interleaved,
   /// The same, reversed on every other pass (symmetric Gauss-Seidel): the two points of a side
   /// take turns at being visited first.
@@ -66,7 +69,9 @@ enum class focus_order : std::uint8_t {
   /// four, at a quarter of the arranging of `sweep` when a selection has many passes.
   cycled,
   /// Storage order cut into blocks of 16 consecutive points, the blocks arranged before every pass
-  /// by the solve's sweep order: a drawn order at the scale of a chain, storage order within.
+  /// by the solve's sweep order: a drawn order at the scale of a chain, storage order within. The
+  /// default: the one order whose demo statistics agree with converged Gauss-Seidel on all seven
+  /// breakage statistics over 12 seeds (docs/validation.md, "Twelve seeds").
   blocks,
 };
 
@@ -103,7 +108,7 @@ struct solver_parameters {
   /// Gauss-Seidel sweep. 1.3, chosen by measurement (docs/performance.md, "Over-relaxed passes").
   double focus_relaxation = 1.3;
   /// Method focused: the order of the passes over the chosen points (focus_order).
-  focus_order focus_pass_order = focus_order::interleaved;
+  focus_order focus_pass_order = focus_order::blocks;
   /// Whether open points with no impulse that are not closing are held out of a serial sweep and
   /// checked at every checked sweep instead (solver/open_parking.hpp; exact: a parked point the law
   /// asks an impulse of rejoins the sweep). With a parallel sweep order the parts are cut from the
