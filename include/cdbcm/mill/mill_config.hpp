@@ -161,7 +161,7 @@ struct numerics_config {
   int focus_sweeps = 100;
   /// With solver "focused": a point is chosen when its |dU|^2 in a checked sweep is at least this
   /// fraction of the largest, in (0, 1] (solver::solver_parameters::focus_threshold).
-  double focus_threshold = 0.01;
+  double focus_threshold = 0.02;
   /// With solver "focused": the passes' over-relaxation, in (0, 2)
   /// (solver::solver_parameters::focus_relaxation).
   double focus_relaxation = 1.3;

@@ -99,8 +99,11 @@ struct solver_parameters {
   int subspace_interval = 10;                  ///< sweeps between two subspace solves (method subspace), >= 1
   int anderson_depth = 5;                      ///< sweeps mixed by method anderson, >= 1
   /// Method focused: a point joins the passes when its |dU|^2 in a checked sweep is at least this
-  /// fraction of the largest (dimensionless, in (0, 1]).
-  double focus_threshold = 0.01;
+  /// fraction of the largest (dimensionless, in (0, 1]). 0.02 (about a seventh of the largest in
+  /// velocity), measured with the default blocks order: 9 % fewer sweep-equivalents than 0.01 on
+  /// the flowing bed, 0.04 8 % more, and the demo's breakage statistics within 1.4 units of the
+  /// seed scatter of converged Gauss-Seidel over 12 seeds (docs/validation.md, "Twelve seeds").
+  double focus_threshold = 0.02;
   int focus_sweeps = 100;  ///< method focused: most passes over the chosen points after a checked sweep, >= 1
   /// Method focused: the passes' over-relaxation w, R <- w R* + (1 - w) R_old, in (0, 2). It
   /// shortens a chain under a heavy ball from about M/m passes to about sqrt(M/m) (successive
