@@ -421,6 +421,31 @@ if(CDBCM_BUILD_APPS AND CDBCM_PYTHON3)
                    --against "${PROJECT_SOURCE_DIR}/tests/data/crush_stats/a")
   set_tests_properties(crush_stats/merged_series PROPERTIES LABELS mill
                        PASS_REGULAR_EXPRESSION "\\| t \\| 3 \\| 310 \\| 2\\.33 \\| 0\\.65 \\| 2\\.00 \\| 1\\.00 \\| 4\\.00 \\| 1\\.65 \\| 1 \\| 60 / 750 \\| 100-200 \\|.*2 of 2 within 1 %")
+  # tools/grinding_kinetics.py on two hand-made runs: <d>/<d0> 1 -> 0.9 -> 0.6 and 1 -> 0.8 -> 0.5,
+  # so the drops are 0.1 and 0.2 in revolution 1 (0.150 +- 0.071) and 0.3 in revolution 2 in both;
+  # both reach 0.9 at revolution 1 and 0.7 at 1.5; drum work 4 and 6 J/m over 2 revolutions
+  # (2.5 +- 0.707 per revolution), ball-ball dissipation 1 of 4 and 1 of 2 (0.375 +- 0.177), and
+  # (S/S0 - 1) per J/m 0.4/4 = 0.6/6 = 0.1.
+  add_test(NAME grinding_kinetics/two_runs
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/grinding_kinetics.py"
+                   --group "x=${PROJECT_SOURCE_DIR}/tests/data/grinding_kinetics/run_*")
+  set_tests_properties(grinding_kinetics/two_runs PROPERTIES LABELS mill ENVIRONMENT PYTHONIOENCODING=utf-8
+                       PASS_REGULAR_EXPRESSION "\\| x \\| 2 \\| 0\\.150 ± 0\\.071 \\| 0\\.300 ± 0\\.000 \\|.*\\| x \\| 0\\.550 ± 0\\.071 \\| 1\\.500 ± 0\\.141 \\| 1\\.00 ± 0\\.00 \\| 1\\.50 ± 0\\.00 \\| 2\\.500 ± 0\\.707 \\| 0\\.375 ± 0\\.177 \\| 0\\.100 ± 0\\.000 \\|")
+  # tools/plot_breakage_maps.py draws groups of the same drum and refuses a run of another drum.
+  add_test(NAME plot_breakage_maps/two_groups
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/plot_breakage_maps.py"
+                   --group "x=${PROJECT_SOURCE_DIR}/tests/data/grinding_kinetics/run_*"
+                   --group "y=${PROJECT_SOURCE_DIR}/tests/data/grinding_kinetics/run_a"
+                   --output "${CMAKE_CURRENT_BINARY_DIR}/breakage_maps.png")
+  set_tests_properties(plot_breakage_maps/two_groups PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "plot_breakage_maps: wrote .*breakage_maps.png")
+  add_test(NAME plot_breakage_maps/other_drum_rejected
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/plot_breakage_maps.py"
+                   --group "x=${PROJECT_SOURCE_DIR}/tests/data/grinding_kinetics/run_*"
+                   --group "y=${PROJECT_SOURCE_DIR}/tests/data/grinding_kinetics/other_drum"
+                   --output "${CMAKE_CURRENT_BINARY_DIR}/breakage_maps_rejected.png")
+  set_tests_properties(plot_breakage_maps/other_drum_rejected PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "other_drum: drum diameter 0.15 m differs from the first run's 0.05 m")
   add_test(NAME crush_stats/duplicate_seed
            COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/crush_stats.py"
                    "${PROJECT_SOURCE_DIR}/tests/data/crush_stats/a" "${PROJECT_SOURCE_DIR}/tests/data/crush_stats/a")

@@ -75,23 +75,26 @@ def plot_series(run_dirs, out_dir):
     return path
 
 
+def laboratory_position(event):
+    """A breakage_events.csv row's position in the laboratory frame centred on the drum (m).
+
+    The CSV holds positions in the frame turning with the drum; the paper's maps are in the
+    laboratory frame (where the charge cascades), so turn them back by the drum's angle at the
+    event, 2 pi revolutions."""
+    a = 2 * math.pi * float(event["revolution"])
+    x, y = float(event["x_drum"]), float(event["y_drum"])
+    return math.cos(a) * x - math.sin(a) * y, math.sin(a) * x + math.cos(a) * y
+
+
 def plot_events(run_dir):
     rows = read_csv(os.path.join(run_dir, "breakage_events.csv"))
     radius = drum_radius(run_dir)
     fig, ax = plt.subplots(figsize=(5.5, 5))
     ax.add_patch(plt.Circle((0, 0), radius, fill=False, color="k", lw=1))
-    # The CSV holds positions in the frame turning with the drum; the paper's maps are in the
-    # laboratory frame centred on the drum (where the charge cascades), so turn them back by the
-    # drum's angle at the event, 2 pi revolutions.
-    def lab(r):
-        a = 2 * math.pi * float(r["revolution"])
-        x, y = float(r["x_drum"]), float(r["y_drum"])
-        return math.cos(a) * x - math.sin(a) * y, math.sin(a) * x + math.cos(a) * y
-
     for mode, marker in (("tension", "o"), ("shear", "^")):
         sel = [r for r in rows if r["mode"] == mode]
         if sel:
-            pts = [lab(r) for r in sel]
+            pts = [laboratory_position(r) for r in sel]
             sc = ax.scatter([p[0] for p in pts], [p[1] for p in pts],
                             c=[float(r["revolution"]) for r in sel], s=4, marker=marker, cmap="viridis",
                             label=f"{mode} ({len(sel)})")

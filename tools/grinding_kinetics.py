@@ -1,0 +1,168 @@
+#!/usr/bin/env python3
+"""The grinding kinetics of groups of cdbcm-mill runs: how fast each case grinds, revolution by
+revolution, and where the drum's work goes (the measures behind the paper's findings on ball
+size and ball number).
+
+    grinding_kinetics.py --group 'N_b = 2=runs/trends/ball_number_2_seed*' \\
+        --group 'N_b = 8=runs/trends/ball_number_8_seed*' [--markdown FILE] [--json FILE]
+
+For every run folder (timeseries.csv, summary.json) and then per group as the mean and the
+seed-to-seed standard deviation:
+
+- the drop of <d>/<d0> within each whole revolution (revolution 1 is [0, 1), and so on): a sigmoid
+  (slow start, fast middle, slow end) shows small drops first, large ones in the middle and small
+  ones again at the end;
+- the revolutions at which <d>/<d0> first falls to 0.9 and to 0.7 ("-" where a run never does;
+  the group's mean is then over the runs that did, their number in brackets);
+- the end-of-run <d>/<d0> and S/S0;
+- the drum's work per revolution (J/m: the power the charge draws), the share of the dissipation
+  in ball-ball contacts (the paper's reading of the crowded N_b = 50 case: the balls' energy goes
+  into each other), and the new specific surface per unit of the drum's work, (S/S0 - 1) per J/m
+  (the energy efficiency of the grinding).
+
+The groups' cases must share the drum and its sampling (the same preset under the configs); a run
+that did not complete is refused by name.
+"""
+import csv
+import glob
+import json
+import math
+import os
+import sys
+
+import cli_common  # tools/cli_common.py, beside this script
+
+DISSIPATION = ["dissipated_ball_ball", "dissipated_ball_powder", "dissipated_powder_powder", "dissipated_wall_ball",
+               "dissipated_wall_powder", "dissipated_bond_breakage"]
+THRESHOLDS = [0.9, 0.7]
+
+
+def fail(message):
+    sys.exit(f"grinding_kinetics: {message}")
+
+
+def read_run(folder):
+    """One run's kinetics: per-revolution drops, threshold crossings, final state and energy."""
+    summary_path = os.path.join(folder, "summary.json")
+    try:
+        with open(summary_path) as f:
+            summary = json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{summary_path}: {e}")
+    if not summary.get("completed", False):
+        fail(f"{folder} did not complete")
+    series_path = os.path.join(folder, "timeseries.csv")
+    try:
+        with open(series_path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        fail(f"{series_path}: {e}")
+    needed = {"revolutions", "mean_size_ratio", "specific_surface_ratio", "drum_work", *DISSIPATION}
+    if not rows or not needed <= set(rows[0]):
+        fail(f"{series_path}: expected rows with the columns {', '.join(sorted(needed))}")
+    rev = [float(r["revolutions"]) for r in rows]
+    size = [float(r["mean_size_ratio"]) for r in rows]
+
+    def size_at(revolution):
+        """<d>/<d0> at a revolution, linear between the samples (the series is sampled densely)."""
+        for k in range(1, len(rev)):
+            if rev[k] >= revolution:
+                w = (revolution - rev[k - 1]) / (rev[k] - rev[k - 1]) if rev[k] > rev[k - 1] else 1.0
+                return size[k - 1] + w * (size[k] - size[k - 1])
+        return size[-1]
+
+    whole = int(math.floor(rev[-1] + 1e-6))  # whole revolutions sampled (the run ends at its target)
+    drops = [size_at(n) - size_at(n + 1) for n in range(whole)]
+    crossings = {}
+    for threshold in THRESHOLDS:
+        crossings[threshold] = next((r for r, d in zip(rev, size) if d <= threshold), None)
+    last = rows[-1]
+    work = float(last["drum_work"])
+    dissipated = sum(float(last[k]) for k in DISSIPATION)
+    return {
+        "folder": folder,
+        "revolutions": rev[-1],
+        "drops": drops,
+        "crossings": crossings,
+        "mean_size_ratio": size[-1],
+        "specific_surface_ratio": float(last["specific_surface_ratio"]),
+        "work_per_revolution": work / rev[-1] if rev[-1] > 0 else float("nan"),
+        "ball_ball_share": float(last["dissipated_ball_ball"]) / dissipated if dissipated > 0 else float("nan"),
+        "surface_per_work": (float(last["specific_surface_ratio"]) - 1.0) / work if work > 0 else float("nan"),
+    }
+
+
+def mean_std(values):
+    values = [v for v in values if v is not None and not math.isnan(v)]
+    if not values:
+        return None, None, 0
+    m = sum(values) / len(values)
+    s = math.sqrt(sum((v - m) ** 2 for v in values) / (len(values) - 1)) if len(values) > 1 else 0.0
+    return m, s, len(values)
+
+
+def group_figures(runs):
+    whole = min(len(r["drops"]) for r in runs)
+    figures = {"runs": len(runs), "drops": [mean_std([r["drops"][n] for r in runs]) for n in range(whole)]}
+    figures["crossings"] = {t: mean_std([r["crossings"][t] for r in runs]) for t in THRESHOLDS}
+    for key in ("mean_size_ratio", "specific_surface_ratio", "work_per_revolution", "ball_ball_share",
+                "surface_per_work"):
+        figures[key] = mean_std([r[key] for r in runs])
+    return figures
+
+
+def fmt(stat, digits):
+    m, s, _ = stat
+    return "-" if m is None else f"{m:.{digits}f} ± {s:.{digits}f}"
+
+
+def markdown(groups):
+    whole = min(len(f["drops"]) for _, f in groups)
+    lines = ["Drop of <d>/<d0> within each revolution (mean ± seed-to-seed standard deviation):", "",
+             "| case | runs | " + " | ".join(f"rev {n + 1}" for n in range(whole)) + " |",
+             "|---|---|" + "---|" * whole]
+    for label, f in groups:
+        lines.append(f"| {label} | {f['runs']} | " + " | ".join(fmt(d, 3) for d in f["drops"][:whole]) + " |")
+    lines += ["", "| case | <d>/<d0> | S/S0 | revolutions to <d>/<d0> = 0.9 | to 0.7 | drum work per revolution (J/m) "
+              "| ball-ball share of the dissipation | (S/S0 - 1) per J/m of drum work |", "|---|---|---|---|---|---|---|---|"]
+    for label, f in groups:
+        cross = []
+        for t in THRESHOLDS:
+            m, s, n = f["crossings"][t]
+            cross.append("-" if m is None else f"{m:.2f} ± {s:.2f}" + ("" if n == f["runs"] else f" [{n}]"))
+        lines.append(f"| {label} | {fmt(f['mean_size_ratio'], 3)} | {fmt(f['specific_surface_ratio'], 3)} | "
+                     f"{cross[0]} | {cross[1]} | {fmt(f['work_per_revolution'], 3)} | {fmt(f['ball_ball_share'], 3)} | "
+                     f"{fmt(f['surface_per_work'], 3)} |")
+    return "\n".join(lines) + "\n"
+
+
+def main():
+    ap = cli_common.parser(__doc__)
+    ap.add_argument("--group", action="append", required=True, help="LABEL=GLOB of run folders (split at the last =)")
+    ap.add_argument("--markdown", help="also write the tables to this file")
+    ap.add_argument("--json", help="write every run's and group's figures to this file")
+    args = ap.parse_args()
+    groups, per_run = [], {}
+    for g in args.group:
+        if "=" not in g:
+            ap.error(f"--group: expected LABEL=GLOB, got '{g}'")
+        label, pattern = g.rsplit("=", 1)  # the last "=": a label may hold one ("N_b = 2")
+        folders = sorted(p for p in glob.glob(pattern) if os.path.isdir(p))
+        if not folders:
+            ap.error(f"--group: no run folder matches '{pattern}'")
+        runs = [read_run(f) for f in folders]
+        groups.append((label, group_figures(runs)))
+        per_run[label] = runs
+    text = markdown(groups)
+    print(text, end="")
+    if args.markdown:
+        with open(args.markdown, "w") as f:
+            f.write(text)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"groups": {label: figures for label, figures in groups}, "runs": per_run}, f, indent=1,
+                      default=str)
+
+
+if __name__ == "__main__":
+    main()
