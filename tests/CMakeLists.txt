@@ -424,13 +424,13 @@ if(CDBCM_BUILD_APPS AND CDBCM_PYTHON3)
   # tools/grinding_kinetics.py on two hand-made runs: <d>/<d0> 1 -> 0.9 -> 0.6 and 1 -> 0.8 -> 0.5,
   # so the drops are 0.1 and 0.2 in revolution 1 (0.150 +- 0.071) and 0.3 in revolution 2 in both;
   # both reach 0.9 at revolution 1 and 0.7 at 1.5; drum work 4 and 6 J/m over 2 revolutions
-  # (2.5 +- 0.707 per revolution), ball-ball dissipation 1 of 4 and 1 of 2 (0.375 +- 0.177), and
-  # (S/S0 - 1) per J/m 0.4/4 = 0.6/6 = 0.1.
+  # (2.5 +- 0.707 per revolution), ball-ball dissipation 1 of 4 and 1 of 2 (0.375 +- 0.177), wall
+  # dissipation 1.1 of 4 and 0.2 of 2 (0.188 +- 0.124), and (S/S0 - 1) per J/m 0.4/4 = 0.6/6 = 0.1.
   add_test(NAME grinding_kinetics/two_runs
            COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/grinding_kinetics.py"
                    --group "x=${PROJECT_SOURCE_DIR}/tests/data/grinding_kinetics/run_*")
   set_tests_properties(grinding_kinetics/two_runs PROPERTIES LABELS mill ENVIRONMENT PYTHONIOENCODING=utf-8
-                       PASS_REGULAR_EXPRESSION "\\| x \\| 2 \\| 0\\.150 ± 0\\.071 \\| 0\\.300 ± 0\\.000 \\|.*\\| x \\| 0\\.550 ± 0\\.071 \\| 1\\.500 ± 0\\.141 \\| 1\\.00 ± 0\\.00 \\| 1\\.50 ± 0\\.00 \\| 2\\.500 ± 0\\.707 \\| 0\\.375 ± 0\\.177 \\| 0\\.100 ± 0\\.000 \\|")
+                       PASS_REGULAR_EXPRESSION "\\| x \\| 2 \\| 0\\.150 ± 0\\.071 \\| 0\\.300 ± 0\\.000 \\|.*\\| x \\| 0\\.550 ± 0\\.071 \\| 1\\.500 ± 0\\.141 \\| 1\\.00 ± 0\\.00 \\| 1\\.50 ± 0\\.00 \\| 2\\.500 ± 0\\.707 \\| 0\\.375 ± 0\\.177 \\| 0\\.188 ± 0\\.124 \\| 0\\.100 ± 0\\.000 \\|")
   # tools/plot_breakage_maps.py draws groups of the same drum and refuses a run of another drum.
   add_test(NAME plot_breakage_maps/two_groups
            COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/plot_breakage_maps.py"

@@ -17,8 +17,10 @@ seed-to-seed standard deviation:
 - the end-of-run <d>/<d0> and S/S0;
 - the drum's work per revolution (J/m: the power the charge draws), the share of the dissipation
   in ball-ball contacts (the paper's reading of the crowded N_b = 50 case: the balls' energy goes
-  into each other), and the new specific surface per unit of the drum's work, (S/S0 - 1) per J/m
-  (the energy efficiency of the grinding).
+  into each other), the share dissipated at the drum wall (near 1 when the charge slips on the
+  smooth wall as a block instead of being lifted: docs/decisions.md, "Wall friction of its own"),
+  and the new specific surface per unit of the drum's work, (S/S0 - 1) per J/m (the energy
+  efficiency of the grinding).
 
 The groups' cases must share the drum and its sampling (the same preset under the configs); a run
 that did not complete is refused by name.
@@ -71,7 +73,8 @@ def read_run(folder):
                 return size[k - 1] + w * (size[k] - size[k - 1])
         return size[-1]
 
-    whole = int(math.floor(rev[-1] + 1e-6))  # whole revolutions sampled (the run ends at its target)
+    # Whole revolutions sampled: the last sample lands within a step of the run's target.
+    whole = int(math.floor(rev[-1] + 1e-3))
     drops = [size_at(n) - size_at(n + 1) for n in range(whole)]
     crossings = {}
     for threshold in THRESHOLDS:
@@ -88,6 +91,8 @@ def read_run(folder):
         "specific_surface_ratio": float(last["specific_surface_ratio"]),
         "work_per_revolution": work / rev[-1] if rev[-1] > 0 else float("nan"),
         "ball_ball_share": float(last["dissipated_ball_ball"]) / dissipated if dissipated > 0 else float("nan"),
+        "wall_share": (float(last["dissipated_wall_ball"]) + float(last["dissipated_wall_powder"])) / dissipated
+        if dissipated > 0 else float("nan"),
         "surface_per_work": (float(last["specific_surface_ratio"]) - 1.0) / work if work > 0 else float("nan"),
     }
 
@@ -106,7 +111,7 @@ def group_figures(runs):
     figures = {"runs": len(runs), "drops": [mean_std([r["drops"][n] for r in runs]) for n in range(whole)]}
     figures["crossings"] = {t: mean_std([r["crossings"][t] for r in runs]) for t in THRESHOLDS}
     for key in ("mean_size_ratio", "specific_surface_ratio", "work_per_revolution", "ball_ball_share",
-                "surface_per_work"):
+                "wall_share", "surface_per_work"):
         figures[key] = mean_std([r[key] for r in runs])
     return figures
 
@@ -124,7 +129,8 @@ def markdown(groups):
     for label, f in groups:
         lines.append(f"| {label} | {f['runs']} | " + " | ".join(fmt(d, 3) for d in f["drops"][:whole]) + " |")
     lines += ["", "| case | <d>/<d0> | S/S0 | revolutions to <d>/<d0> = 0.9 | to 0.7 | drum work per revolution (J/m) "
-              "| ball-ball share of the dissipation | (S/S0 - 1) per J/m of drum work |", "|---|---|---|---|---|---|---|---|"]
+              "| ball-ball share of the dissipation | wall share | (S/S0 - 1) per J/m of drum work |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for label, f in groups:
         cross = []
         for t in THRESHOLDS:
@@ -132,7 +138,7 @@ def markdown(groups):
             cross.append("-" if m is None else f"{m:.2f} ± {s:.2f}" + ("" if n == f["runs"] else f" [{n}]"))
         lines.append(f"| {label} | {fmt(f['mean_size_ratio'], 3)} | {fmt(f['specific_surface_ratio'], 3)} | "
                      f"{cross[0]} | {cross[1]} | {fmt(f['work_per_revolution'], 3)} | {fmt(f['ball_ball_share'], 3)} | "
-                     f"{fmt(f['surface_per_work'], 3)} |")
+                     f"{fmt(f['wall_share'], 3)} | {fmt(f['surface_per_work'], 3)} |")
     return "\n".join(lines) + "\n"
 
 
