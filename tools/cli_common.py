@@ -65,3 +65,26 @@ def add_program(p, what, default=None):
         p.add_argument("program", metavar="PROGRAM", help=what)
     else:
         p.add_argument("--program", metavar="PATH", default=default, help=what)
+
+
+def add_group_option(p, what="run folders"):
+    """--group LABEL=GLOB, repeatable and required: a labelled group of folders (see run_groups)."""
+    p.add_argument("--group", action="append", required=True, metavar="LABEL=GLOB",
+                   help=f"a label and a glob of {what}, split at the last '=' (a label may hold one: "
+                        f"'N_b = 2=runs/trends/ball_number_2_seed*'); repeat for more groups")
+
+
+def run_groups(p, specs):
+    """The (label, folders) pairs of the --group specs, folders sorted; a spec without '=' or whose
+    glob matches no folder is refused by p.error (usage, a message naming the spec, status 2)."""
+    import glob
+    groups = []
+    for spec in specs:
+        if "=" not in spec:
+            p.error(f"--group: expected LABEL=GLOB, got '{spec}'")
+        label, pattern = spec.rsplit("=", 1)  # the last "=": a label may hold one ("N_b = 2")
+        folders = sorted(d for d in glob.glob(pattern) if os.path.isdir(d))
+        if not folders:
+            p.error(f"--group {label}: no run folder matches '{pattern}'")
+        groups.append((label, folders))
+    return groups

@@ -12,7 +12,6 @@ difference in units of the seed-to-seed scatter (the standard error of the diffe
 "within seed-to-seed scatter". --json writes the same figures.
 """
 import csv
-import glob
 import json
 import math
 import os
@@ -72,17 +71,11 @@ def mean_std(values):
 
 def main():
     ap = cli_common.parser(__doc__)
-    ap.add_argument("--group", action="append", required=True, help="NAME=GLOB of run folders")
+    cli_common.add_group_option(ap)
     ap.add_argument("--json")
     args = ap.parse_args()
     groups = {}
-    for spec in args.group:
-        if "=" not in spec:
-            sys.exit(f"compare_runs: --group needs NAME=GLOB, got '{spec}'")
-        name, pattern = spec.split("=", 1)
-        folders = sorted(d for d in glob.glob(pattern) if os.path.isdir(d))
-        if not folders:
-            sys.exit(f"compare_runs: --group {name}: no run folder matches '{pattern}'")
+    for name, folders in cli_common.run_groups(ap, args.group):
         groups[name] = [read_run(d) for d in folders]
 
     result = {}

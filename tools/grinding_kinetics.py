@@ -26,7 +26,6 @@ The groups' cases must share the drum and its sampling (the same preset under th
 that did not complete is refused by name.
 """
 import csv
-import glob
 import json
 import math
 import os
@@ -144,18 +143,12 @@ def markdown(groups):
 
 def main():
     ap = cli_common.parser(__doc__)
-    ap.add_argument("--group", action="append", required=True, help="LABEL=GLOB of run folders (split at the last =)")
+    cli_common.add_group_option(ap)
     ap.add_argument("--markdown", help="also write the tables to this file")
     ap.add_argument("--json", help="write every run's and group's figures to this file")
     args = ap.parse_args()
     groups, per_run = [], {}
-    for g in args.group:
-        if "=" not in g:
-            ap.error(f"--group: expected LABEL=GLOB, got '{g}'")
-        label, pattern = g.rsplit("=", 1)  # the last "=": a label may hold one ("N_b = 2")
-        folders = sorted(p for p in glob.glob(pattern) if os.path.isdir(p))
-        if not folders:
-            ap.error(f"--group: no run folder matches '{pattern}'")
+    for label, folders in cli_common.run_groups(ap, args.group):
         runs = [read_run(f) for f in folders]
         groups.append((label, group_figures(runs)))
         per_run[label] = runs

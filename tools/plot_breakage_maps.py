@@ -12,7 +12,6 @@ both where and how much each case breaks. The drum turns counter-clockwise (a po
 so the charge rises on the right and cascades down to the left. The groups' runs must share the
 drum's diameter (read from each run's manifest.json).
 """
-import glob
 import os
 import sys
 
@@ -22,19 +21,13 @@ import plot_mill  # tools/plot_mill.py: the CSV reader and the laboratory frame
 
 def main():
     ap = cli_common.parser(__doc__)
-    ap.add_argument("--group", action="append", required=True, help="LABEL=GLOB of run folders (split at the last =)")
+    cli_common.add_group_option(ap)
     ap.add_argument("--output", required=True, help="the PNG to write")
     ap.add_argument("--gridsize", type=cli_common.positive_int, default=24, help="hexagons across the drum")
     ap.add_argument("--dpi", type=cli_common.positive_int, default=120)
     args = ap.parse_args()
     groups, radius = [], None
-    for g in args.group:
-        if "=" not in g:
-            ap.error(f"--group: expected LABEL=GLOB, got '{g}'")
-        label, pattern = g.rsplit("=", 1)  # the last "=": a label may hold one ("N_b = 2")
-        folders = sorted(p for p in glob.glob(pattern) if os.path.isdir(p))
-        if not folders:
-            ap.error(f"--group: no run folder matches '{pattern}'")
+    for label, folders in cli_common.run_groups(ap, args.group):
         points = []
         for folder in folders:
             r = plot_mill.drum_radius(folder)

@@ -11,7 +11,6 @@ shortest run (the samples are at the same simulated times when the runs share th
 output settings).
 """
 import csv
-import glob
 import os
 import sys
 
@@ -34,18 +33,12 @@ def read_series(folder):
 
 def main():
     ap = cli_common.parser(__doc__)
-    ap.add_argument("--group", action="append", required=True, help="LABEL=GLOB of run folders (split at the last =)")
+    cli_common.add_group_option(ap)
     ap.add_argument("--output", required=True, help="the PNG to write")
     ap.add_argument("--dpi", type=cli_common.positive_int, default=120)
     args = ap.parse_args()
     groups = []
-    for g in args.group:
-        if "=" not in g:
-            ap.error(f"--group: expected LABEL=GLOB, got '{g}'")
-        label, pattern = g.rsplit("=", 1)  # the last "=": a label may hold one ("h = 1e-5 s")
-        folders = sorted(p for p in glob.glob(pattern) if os.path.isdir(p))
-        if not folders:
-            ap.error(f"--group: no run folder matches '{pattern}'")
+    for label, folders in cli_common.run_groups(ap, args.group):
         groups.append((label, [read_series(f) for f in folders]))
 
     import matplotlib
