@@ -20,6 +20,7 @@
 #include "cdbcm/laws/cohesive_local_solver.hpp"
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/laws/local_branch.hpp"
+#include "cdbcm/laws/local_factors.hpp"
 #include "cdbcm/laws/mergeable_points.hpp"
 #include "cdbcm/laws/signorini_coulomb.hpp"
 
@@ -120,6 +121,21 @@ struct bonded_cell {
     const impulse2 d = correction_impulse(p, c);
     const double lambda = admissible_fraction(plain.r, d, n_c, shear);
     return {{plain.r.t + lambda * d.t, plain.r.n + lambda * d.n}, contact_status::stick};
+  }
+
+  /// Requirement (10) of ContactLaw (laws/local_factors.hpp): the friction law's factors. An intact
+  /// point's cohesive solve does not use them.
+  local_factors local_factors_of(const local_problem& p,
+                                 const point_state& s) const requires HasLocalFactors<Friction> {
+    return friction.local_factors_of(p, s.friction);
+  }
+
+  /// Requirement (10): solve_local with the friction law's factors `f` for a point that is not
+  /// intact; an intact one takes the cohesive solve as without them.
+  local_solution solve_local(const local_problem& p, const point_state& s,
+                             const local_factors& f) const requires HasLocalFactors<Friction> {
+    if (!s.bonded) return friction.solve_local(p, s.friction, f);
+    return solve_local(p, s);
   }
 
   /// Requirement (8) of ContactLaw: an intact point that sticks is rigid (w + c = 0, c the part of
@@ -231,5 +247,6 @@ static_assert(HasPointStateFactory<bonded_cell<>>);
 static_assert(BondingLaw<bonded_cell<>>);
 static_assert(HasLinearBranch<bonded_cell<>>);
 static_assert(HasMergeablePoints<bonded_cell<>>);
+static_assert(HasLocalFactors<bonded_cell<>>);
 
 }  // namespace cdbcm::laws

@@ -35,6 +35,10 @@ namespace cdbcm::laws {
 ///  (9) law.same_local_law(state_a, state_b) -> bool: whether two points obey the same local law, so
 ///      that the points of one straight side between two rigid bodies can be solved as its two
 ///      extreme points (laws/mergeable_points.hpp, HasMergeablePoints). Without it no side is merged.
+///  (10) law.local_factors_of(problem, state) -> local_factors and law.solve_local(problem, state,
+///      factors) -> local_solution: the quotients of the local solve that stay the same for a step,
+///      taken once per solve, and the solve that multiplies by them (laws/local_factors.hpp,
+///      HasLocalFactors). Without it every visit divides.
 template <class L>
 concept ContactLaw = std::copyable<L> && std::default_initializable<L> && requires {
   { L::name } -> std::convertible_to<std::string_view>;

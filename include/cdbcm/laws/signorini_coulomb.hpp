@@ -26,6 +26,7 @@
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/laws/coulomb_local_solver.hpp"
 #include "cdbcm/laws/local_branch.hpp"
+#include "cdbcm/laws/local_factors.hpp"
 #include "cdbcm/laws/mergeable_points.hpp"
 
 namespace cdbcm::laws {
@@ -50,7 +51,7 @@ inline double unilateral_normal_shift(const local_problem& p) {
 /// Signorini + Coulomb on the restitution-weighted velocity \f$ w = u^+ + E u^- \f$:
 /// \f[ 0 \le R_n \perp \tilde w_n \ge 0, \qquad |R_t| \le \mu R_n, \qquad
 ///     |R_t| < \mu R_n \Rightarrow w_t = 0, \qquad |R_t| = \mu R_n \Rightarrow R_t w_t \le 0. \f]
-/// The paper's contact law (mu = 0.4); models ContactLaw with the optional requirements (7) and (8).
+/// The paper's contact law (mu = 0.4); models ContactLaw with the optional requirements (7) to (10).
 struct signorini_coulomb {
   /// Requirement (2) of ContactLaw.
   static constexpr std::string_view name = "signorini_coulomb";
@@ -79,6 +80,18 @@ struct signorini_coulomb {
   local_solution solve_local(const local_problem& p, const point_state& s) const {
     return solve_coulomb_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + p.restitution_shift.t,
                                p.b_n + detail::unilateral_normal_shift(p), s.mu);
+  }
+
+  /// Requirement (10) (laws/local_factors.hpp): the reciprocals of the solve's divisors and g_m / h.
+  local_factors local_factors_of(const local_problem& p, const point_state& s) const {
+    return {coulomb_local_factors_of(p.w_tt, p.w_tn, p.w_nn, s.mu), p.gap / p.time_step};
+  }
+
+  /// Requirement (10): solve_local with the point's factors `f` (products for quotients).
+  local_solution solve_local(const local_problem& p, const point_state& s, const local_factors& f) const {
+    const double shift_n = p.gap > 0 ? f.gap_rate : p.restitution_shift.n;
+    return solve_coulomb_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + p.restitution_shift.t, p.b_n + shift_n, s.mu,
+                               f.coulomb);
   }
 
   /// Requirement (8): the branch of solve_local's result, with its restitution and gap shifts.
@@ -117,6 +130,17 @@ struct frictionless {
                                p.b_n + detail::unilateral_normal_shift(p), 0.0);
   }
 
+  /// Requirement (10): g_m / h only (no friction, so no slide or stick quotient).
+  local_factors local_factors_of(const local_problem& p, const point_state&) const {
+    return {{}, p.gap / p.time_step};
+  }
+
+  /// Requirement (10): solve_local with g_m / h taken from `f`.
+  local_solution solve_local(const local_problem& p, const point_state&, const local_factors& f) const {
+    const double shift_n = p.gap > 0 ? f.gap_rate : p.restitution_shift.n;
+    return solve_coulomb_local(p.w_tt, p.w_tn, p.w_nn, p.b_t + p.restitution_shift.t, p.b_n + shift_n, 0.0);
+  }
+
   /// Requirement (8): as signorini_coulomb's with mu = 0.
   local_branch branch(const local_problem& p, const point_state&, contact_status status) const {
     return coulomb_branch(status, {p.restitution_shift.t, detail::unilateral_normal_shift(p)}, 0.0);
@@ -136,5 +160,7 @@ static_assert(HasLinearBranch<signorini_coulomb>);
 static_assert(HasLinearBranch<frictionless>);
 static_assert(HasMergeablePoints<signorini_coulomb>);
 static_assert(HasMergeablePoints<frictionless>);
+static_assert(HasLocalFactors<signorini_coulomb>);
+static_assert(HasLocalFactors<frictionless>);
 
 }  // namespace cdbcm::laws

@@ -92,17 +92,11 @@ class focused_passes {
         work_(work),
         focus_(focus),
         order_(order),
-        pass_{rows,
-              states,
-              status,
-              bodies,
-              law,
-              work.settled.data(),
-              theta_h,
-              time_step,
-              params.focus_relaxation,
-              params.norm == convergence_norm::velocity_change,
-              nullptr} {
+        pass_{rows, states, status, bodies, law, work.settled.data(), theta_h, time_step,
+              params.focus_relaxation, params.norm == convergence_norm::velocity_change, nullptr,
+              // Sized by focused_solve before the hooks are made, filled by nlgs_solve before the
+              // first sweep (detail::take_local_factors).
+              laws::HasLocalFactors<Law> ? work.factors.data() : nullptr} {
     focus_.visits = 0;
   }
 
@@ -321,6 +315,7 @@ solve_report focused_solve(std::span<contact_row> rows, std::span<const typename
                            double impulse_floor, double velocity_floor, nlgs_workspace& work,
                            focus_workspace& focus) {
   if (params.norm == convergence_norm::velocity_change) work.settled.resize(rows.size());
+  if constexpr (laws::HasLocalFactors<Law>) work.factors.resize(rows.size());
   solve_report r =
       nlgs_solve<Law, Sweep>(rows, states, status, active, bodies, law, order, theta_h, time_step, params,
                              impulse_floor, velocity_floor, work,

@@ -7,7 +7,9 @@
 //
 //   u   = H^T v (+ wall term)     current relative velocity of the point
 //   b   = u - W R                 velocity without the point's own impulse
-//   R*  = law.solve_local(W, b)   exact local solution
+//   R*  = law.solve_local(W, b)   exact local solution (with the quotients that stay the same for
+//                                 the step taken once per solve, where the law has them:
+//                                 laws/local_factors.hpp)
 //   R  <- w R* + (1 - w) R        relaxation (w = 1 by default)
 //   v_i += M_i^-1 H_i dR, v_j -= M_j^-1 H_j dR
 //
@@ -31,6 +33,7 @@
 #include <vector>
 
 #include "cdbcm/laws/concepts.hpp"
+#include "cdbcm/laws/local_factors.hpp"
 #include "cdbcm/solver/contact_row.hpp"
 #include "cdbcm/solver/detail/openmp.hpp"
 #include "cdbcm/solver/open_parking.hpp"
@@ -121,11 +124,34 @@ struct nlgs_pass {
   /// Where a measured sweep of the velocity norm stores each point's |dU|^2 (indexed like rows), or
   /// nothing (nullptr): the focused passes' choice of points (solver/focused_passes.hpp).
   double* point_change = nullptr;
+  /// The points' step-constant quotients (laws/local_factors.hpp), indexed like rows, where the law
+  /// has them (requirement (10)); without them (nullptr) every visit divides.
+  const laws::local_factors* factors = nullptr;
 
   /// Visits the points of `sequence` in turn. With Prefetch, each visit first hints the memory of
   /// the visits ahead (prefetch_rows_ahead): the same loads and arithmetic, hence the same bits.
   template <bool SkipImmovable, bool Prefetch = false>
-  CDBCM_SWEEP_LOOP sweep_sums run(std::span<const std::uint32_t> sequence, bool measure, bool record) const {
+  sweep_sums run(std::span<const std::uint32_t> sequence, bool measure, bool record) const {
+    if (!measure && !record) return visit<SkipImmovable, Prefetch, true>(sequence, false, false);
+    return visit<SkipImmovable, Prefetch, false>(sequence, measure, record);
+  }
+
+  /// run() with the prefetching chosen at run time (`far`: the rows outgrow the private caches).
+  template <bool SkipImmovable>
+  sweep_sums run_at(std::span<const std::uint32_t> sequence, bool measure, bool record, bool far) const {
+    return far ? run<SkipImmovable, true>(sequence, measure, record)
+               : run<SkipImmovable, false>(sequence, measure, record);
+  }
+
+ private:
+  /// The loop of run(). Plain: a sequence that neither measures nor records (most of a solve's
+  /// visits: 3 sweeps in 5, 3 passes in 5), compiled without those branches and the sums they keep
+  /// live, which took registers from the visit (stack spills; measured in docs/performance.md,
+  /// "The local solve's divisions"). The same arithmetic, hence the same bits.
+  template <bool SkipImmovable, bool Prefetch, bool Plain>
+  CDBCM_SWEEP_LOOP sweep_sums visit(std::span<const std::uint32_t> sequence, bool measure_arg,
+                                    bool record_arg) const {
+    const bool measure = !Plain && measure_arg, record = !Plain && record_arg;
     double sum_change = 0, sum_impulse = 0, max_change = 0;
     const std::size_t n = sequence.size();
     for (std::size_t k = 0; k < n; ++k) {
@@ -139,6 +165,7 @@ struct nlgs_pass {
           CDBCM_PREFETCH(&bodies[ahead.i]);
           CDBCM_PREFETCH(&bodies[ahead.j]);
           CDBCM_PREFETCH(&states[b]);
+          if (factors != nullptr) CDBCM_PREFETCH(&factors[b]);
           if (by_velocity && (measure || record)) CDBCM_PREFETCH(&settled[b]);
         }
       }
@@ -147,7 +174,12 @@ struct nlgs_pass {
       body::body_velocity& bj = bodies[c.j];
       const laws::velocity2 u = relative_velocity(c, bi, bj);
       const laws::local_problem p = local_problem_of(c, u, theta_h, time_step);
-      const laws::local_solution s = law.solve_local(p, states[a]);
+      laws::local_solution s;
+      if constexpr (laws::HasLocalFactors<Law>) {
+        s = factors != nullptr ? law.solve_local(p, states[a], factors[a]) : law.solve_local(p, states[a]);
+      } else {
+        s = law.solve_local(p, states[a]);
+      }
       if (measure && by_velocity) {
         const laws::velocity2 last = settled[a];
         const double du2 = (u.t - last.t) * (u.t - last.t) + (u.n - last.n) * (u.n - last.n);
@@ -189,13 +221,6 @@ struct nlgs_pass {
       }
     }
     return {sum_change, sum_impulse, max_change};
-  }
-
-  /// run() with the prefetching chosen at run time (`far`: the rows outgrow the private caches).
-  template <bool SkipImmovable>
-  sweep_sums run_at(std::span<const std::uint32_t> sequence, bool measure, bool record, bool far) const {
-    return far ? run<SkipImmovable, true>(sequence, measure, record)
-               : run<SkipImmovable, false>(sequence, measure, record);
   }
 };
 
@@ -241,7 +266,31 @@ struct nlgs_workspace {
   open_parking parking;                       ///< the open points held out of the sweep
   std::vector<std::uint32_t> released;        ///< parked points released during a parallel solve
   std::vector<double> point_change;  ///< |dU|^2 per point of the last measured sweep (hooks that ask)
+  std::vector<laws::local_factors>
+      factors;  ///< per row: the law's step-constant quotients (requirement (10))
 };
+
+namespace detail {
+/// Takes the law's step-constant quotients of the points in `active` into work.factors (sized to
+/// rows, so that a pointer taken before stays valid) and returns its data, or nullptr for a law
+/// without requirement (10). Four divisions per point once per solve, against two or three per
+/// visit (laws/local_factors.hpp).
+template <class Law>
+const laws::local_factors* take_local_factors(std::span<const contact_row> rows,
+                                              std::span<const typename Law::point_state> states,
+                                              std::span<const std::uint32_t> active, const Law& law,
+                                              double theta_h, double time_step, nlgs_workspace& work) {
+  if constexpr (laws::HasLocalFactors<Law>) {
+    work.factors.resize(rows.size());
+    for (const std::uint32_t a : active)
+      work.factors[a] =
+          law.local_factors_of(local_problem_of(rows[a], {0, 0}, theta_h, time_step), states[a]);
+    return work.factors.data();
+  } else {
+    return nullptr;
+  }
+}
+}  // namespace detail
 
 /// What a solver built on nlgs_solve's serial sweeps does around each sweep; this default does
 /// nothing (plain Gauss-Seidel). Anderson mixing (solver/anderson_acceleration.hpp) and the
@@ -284,10 +333,12 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
       point_change = work.point_change.data();
     }
   }
-  const detail::nlgs_pass<Law> pass{rows,        states,      status,
-                                    bodies,      law,         work.settled.data(),
-                                    theta_h,     time_step,   params.relaxation,
-                                    by_velocity, point_change};
+  const laws::local_factors* factors =
+      detail::take_local_factors<Law>(rows, states, active, law, theta_h, time_step, work);
+  const detail::nlgs_pass<Law> pass{rows,        states,       status,
+                                    bodies,      law,          work.settled.data(),
+                                    theta_h,     time_step,    params.relaxation,
+                                    by_velocity, point_change, factors};
   // Which sweeps measure the residual: the velocity norm compares a point's velocity at this
   // visit with the one it settled at in the previous sweep, so that sweep must record it.
   const auto checked = [&](int sweep) {
@@ -358,7 +409,7 @@ solve_report nlgs_solve(std::span<contact_row> rows, std::span<const typename La
       const detail::nlgs_pass<Law, detail::line_velocity> lined{rows,        states,    status,
                                                                 work.lines,  law,       work.settled.data(),
                                                                 theta_h,     time_step, params.relaxation,
-                                                                by_velocity, nullptr};
+                                                                by_velocity, nullptr,   factors};
       const bool far_rows = detail::rows_outgrow_caches(rows, params);
       const int available = std::max(1, std::min(static_cast<int>(parts), detail::max_threads()));
       // Segments of about parallel_segment_visits visits, each with the thread count the order's
