@@ -7,6 +7,7 @@
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/laws/coulomb_local_solver.hpp"
 #include "cdbcm/laws/local_branch.hpp"
+#include "cdbcm/laws/local_factors.hpp"
 #include "cdbcm/laws/local_problem.hpp"
 #include "cdbcm/laws/mergeable_points.hpp"
 #include "cdbcm/laws/signorini_coulomb.hpp"

@@ -108,24 +108,31 @@ TEST_CASE("the archive round-trips scalars, vectors, nested vectors and strings"
 TEST_CASE("a restored mill continues bitwise like the uninterrupted one") {
   const mill::mill_config c = weak_small_mill();
   auto a = mill::build_sample(c);
-  constexpr int n = 300, m = 300;
+  constexpr int n = 300;
   for (int k = 0; k < n; ++k) a.sim.step();
   const std::string fingerprint = "small mill";
   const std::string file = save(a, fingerprint);
   const std::size_t events_at_save = a.sim.breakage_events().size();
 
+  // The test means something only if bonds break after the checkpoint: the reference runs at least
+  // 300 steps and on until 50 steps after the first breakage event past the save (at most 4000;
+  // which step breaks first depends on the trajectory, which any change of the arithmetic moves).
+  constexpr int at_least = 300, at_most = 4000, after_event = 50;
   std::vector<std::string> reference;
   std::vector<std::uint32_t> fragments;
-  for (int k = 0; k < m; ++k) {
+  int m = 0, first_event = -1;
+  for (; m < at_most && (m < at_least || first_event < 0 || m < first_event + after_event); ++m) {
     a.sim.step();
-    if (a.sim.breakage_events().size() > events_at_save) a.particles.update(a.sim);
+    if (a.sim.breakage_events().size() > events_at_save) {
+      a.particles.update(a.sim);
+      if (first_event < 0) first_event = m;
+    }
     reference.push_back(snapshot(a.sim));
     fragments.push_back(a.particles.measure(a.sim).fragments);
   }
-  // The test means something only if bonds break after the checkpoint.
   CHECK(a.sim.breakage_events().size() > events_at_save);
-  MESSAGE("events at save ", events_at_save, ", at end ", a.sim.breakage_events().size(), "; checkpoint ",
-          file.size(), " bytes");
+  MESSAGE("events at save ", events_at_save, ", at end ", a.sim.breakage_events().size(), " after ", m,
+          " steps; checkpoint ", file.size(), " bytes");
 
   // A fresh build without settling: every state comes from the checkpoint.
   auto b = mill::build_sample(c, {}, false);
