@@ -128,35 +128,39 @@ struct nlgs_pass {
   /// has them (requirement (10)); without them (nullptr) every visit divides.
   const laws::local_factors* factors = nullptr;
 
-  /// Visits the points of `sequence` in turn. With Prefetch, each visit first hints the memory of
+  /// Visits the points of `sequence` in turn. With `prefetch`, each visit first hints the memory of
   /// the visits ahead (prefetch_rows_ahead): the same loads and arithmetic, hence the same bits.
-  template <bool SkipImmovable, bool Prefetch = false>
-  sweep_sums run(std::span<const std::uint32_t> sequence, bool measure, bool record) const {
-    if (!measure && !record) return visit<SkipImmovable, Prefetch, true>(sequence, false, false);
-    return visit<SkipImmovable, Prefetch, false>(sequence, measure, record);
+  /// The choice is a run-time flag inside one compiled loop, not a second instantiation: with
+  /// contraction allowed (-ffp-contract=fast, -march=native) GCC fused the arithmetic of two
+  /// instantiations differently, and the bits parted (tests/solver/sweep/partitioned.test.cpp).
+  template <bool SkipImmovable>
+  sweep_sums run(std::span<const std::uint32_t> sequence, bool measure, bool record,
+                 bool prefetch = false) const {
+    if (!measure && !record) return visit<SkipImmovable, true>(sequence, false, false, prefetch);
+    return visit<SkipImmovable, false>(sequence, measure, record, prefetch);
   }
 
   /// run() with the prefetching chosen at run time (`far`: the rows outgrow the private caches).
   template <bool SkipImmovable>
   sweep_sums run_at(std::span<const std::uint32_t> sequence, bool measure, bool record, bool far) const {
-    return far ? run<SkipImmovable, true>(sequence, measure, record)
-               : run<SkipImmovable, false>(sequence, measure, record);
+    return run<SkipImmovable>(sequence, measure, record, far);
   }
 
  private:
   /// The loop of run(). Plain: a sequence that neither measures nor records (most of a solve's
   /// visits: 3 sweeps in 5, 3 passes in 5), compiled without those branches and the sums they keep
   /// live, which took registers from the visit (stack spills; measured in docs/performance.md,
-  /// "The local solve's divisions"). The same arithmetic, hence the same bits.
-  template <bool SkipImmovable, bool Prefetch, bool Plain>
+  /// "The local solve's divisions"). The same arithmetic, hence the same bits as one loop for both
+  /// (in a build that contracts, which sweeps are plain is still fixed by the schedule alone).
+  template <bool SkipImmovable, bool Plain>
   CDBCM_SWEEP_LOOP sweep_sums visit(std::span<const std::uint32_t> sequence, bool measure_arg,
-                                    bool record_arg) const {
+                                    bool record_arg, bool prefetch) const {
     const bool measure = !Plain && measure_arg, record = !Plain && record_arg;
     double sum_change = 0, sum_impulse = 0, max_change = 0;
     const std::size_t n = sequence.size();
     for (std::size_t k = 0; k < n; ++k) {
       const std::uint32_t a = sequence[k];
-      if constexpr (Prefetch) {
+      if (prefetch) {
         constexpr std::size_t far = prefetch_rows_ahead, near = prefetch_rows_ahead / 2;
         if (k + far < n) prefetch_row(&rows[sequence[k + far]]);
         if (k + near < n) {
