@@ -37,9 +37,9 @@ struct factored_config : default_config {
   using contact_law = laws::signorini_coulomb;
 };
 
-/// Thirty 1 cm squares side by side on the ground and a column of six under a block 10 times
-/// denser, dropped from 1 mm apart so that some points open and close during the run: every case
-/// of the local solve (open with a predictive gap, stick, slide) is met.
+/// Thirty 1 cm squares, tilted by up to 0.04 rad, dropped onto the ground from up to 0.5 mm, and a
+/// column of six under a block 10 times denser: points close during the run, and the block loads
+/// the column.
 template <class Config>
 simulation<Config> scene(solver::solver_method method) {
   auto params = testing::analytic_parameters(1e-3);
