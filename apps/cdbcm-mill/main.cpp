@@ -522,7 +522,10 @@ int main(int argc, char** argv) {
         next_frame = config.output.vtk_interval;
       }
     }
-    io::progress_bar bar;
+    // A resumed run's rate and time left count the steps of this process only.
+    const std::uint64_t first_step = sim.step_count();
+    const double first_revolution = sim.time() * config.drum.rpm / 60;
+    io::progress_bar bar(stderr, 0.25, double(first_step) / double(total_steps));
     step_report& r = st.last;
     for (std::uint64_t s = sim.step_count(); s < total_steps && !interrupted; ++s) {
       r = sim.step();
@@ -587,7 +590,10 @@ int main(int argc, char** argv) {
           double(s + 1) / double(total_steps),
           "rev " + number(std::round(rev * 100) / 100) + "/" + number(config.drum.revolutions) + "  t " +
               number(std::round(t * 1e3) / 1e3) + " s  broken " + std::to_string(broken_points) + "  " +
-              number(std::round(rev / std::max(bar.elapsed_seconds(), 1e-9) * 3600 * 10) / 10) + " rev/h");
+              number(
+                  std::round((rev - first_revolution) / std::max(bar.elapsed_seconds(), 1e-9) * 3600 * 10) /
+                  10) +
+              " rev/h");
     }
     bar.finish(interrupted ? "interrupted" : "done");
     // The checkpoint holds the state before the partial row below, which resume removes.

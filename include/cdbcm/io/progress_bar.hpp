@@ -17,11 +17,14 @@ namespace cdbcm::io {
 /// new line at most every 10 s, so logs stay short.
 class progress_bar {
  public:
-  /// A bar drawn on `stream`, started now.
-  explicit progress_bar(std::FILE* stream = stderr, double min_interval_seconds = 0.25)
+  /// A bar drawn on `stream`, started now. A resumed run starts at `start_fraction` (the part
+  /// done before this process): the rate and the time left count only the work done since.
+  explicit progress_bar(std::FILE* stream = stderr, double min_interval_seconds = 0.25,
+                        double start_fraction = 0)
       : stream_(stream),
         interactive_(isatty(fileno(stream)) != 0),
         interval_(interactive_ ? min_interval_seconds : 10.0),
+        start_fraction_(start_fraction),
         start_(clock::now()),
         last_(start_) {}
 
@@ -33,7 +36,7 @@ class progress_bar {
     if (!force && since < interval_) return;
     last_ = now;
     const double elapsed = std::chrono::duration<double>(now - start_).count();
-    const double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
+    const double eta = seconds_left(elapsed, fraction, start_fraction_);
     const int width = 30;
     const int filled = static_cast<int>(fraction * width + 0.5);
     std::string bar(static_cast<std::size_t>(filled), '#');
@@ -53,6 +56,14 @@ class progress_bar {
   /// Seconds since construction.
   double elapsed_seconds() const { return std::chrono::duration<double>(clock::now() - start_).count(); }
 
+  /// The time left at `fraction` done, `elapsed` seconds after starting at `start_fraction`,
+  /// at the rate since the start: elapsed (1 - fraction) / (fraction - start_fraction); 0 before
+  /// any progress.
+  static double seconds_left(double elapsed, double fraction, double start_fraction = 0) {
+    const double done = fraction - start_fraction;
+    return done > 0 ? elapsed * (1 - fraction) / done : 0;
+  }
+
   /// A duration as "1h02m03s", "2m03s" or "3s".
   static std::string format_duration(double seconds) {
     const long s = static_cast<long>(seconds + 0.5);
@@ -69,6 +80,7 @@ class progress_bar {
   std::FILE* stream_;
   bool interactive_;
   double interval_;
+  double start_fraction_;
   clock::time_point start_, last_;
 };
 
