@@ -664,18 +664,6 @@ class simulation {
   // (solver/drift_projection.hpp). The cells of locked fragments stay where their rigid motion put
   // them.
   void project_bond_drift() {
-    drift_targets_.clear();
-    const double h = params_.time_step, theta_h = params_.theta * h;
-    for (std::uint32_t a = 0; a < rows_.size(); ++a) {
-      if (infos_[a].source != contact_source::bond || status_[a] != laws::contact_status::stick) continue;
-      const point_state& state = bond_points_[infos_[a].source_index].state;
-      if (!law_type::is_bonded(state)) continue;
-      // The law reads the point's block, gap and time step; b (the free velocity) does not enter.
-      const laws::local_problem p = solver::local_problem_of(rows_[a], {0, 0}, theta_h, h);
-      const laws::velocity2 d = law_.drift_to_project(p, state);
-      if (d.t != 0 || d.n != 0) drift_targets_.push_back({a, d});
-    }
-    if (drift_targets_.empty()) return;
     const auto vel = bodies_.velocities();
     drift_mobility_.assign(vel.begin(), vel.end());
     if (fragments_.enabled())
@@ -684,6 +672,23 @@ class simulation {
         if (g >= 0 && fragments_.locked(static_cast<std::size_t>(g)))
           drift_mobility_[b].inv_mass = drift_mobility_[b].inv_inertia = 0;
       }
+    drift_targets_.clear();
+    const double h = params_.time_step, theta_h = params_.theta * h;
+    for (std::uint32_t a = 0; a < rows_.size(); ++a) {
+      if (infos_[a].source != contact_source::bond || status_[a] != laws::contact_status::stick) continue;
+      // A point between two cells that may not move (the inside of a locked fragment: most intact
+      // points at full scale) has a zero block, which the projection skips (det W = 0): leaving it
+      // out changes no other point's correction and saves the law's call and ten visits.
+      if (!body::is_movable(drift_mobility_[rows_[a].i]) && !body::is_movable(drift_mobility_[rows_[a].j]))
+        continue;
+      const point_state& state = bond_points_[infos_[a].source_index].state;
+      if (!law_type::is_bonded(state)) continue;
+      // The law reads the point's block, gap and time step; b (the free velocity) does not enter.
+      const laws::local_problem p = solver::local_problem_of(rows_[a], {0, 0}, theta_h, h);
+      const laws::velocity2 d = law_.drift_to_project(p, state);
+      if (d.t != 0 || d.n != 0) drift_targets_.push_back({a, d});
+    }
+    if (drift_targets_.empty()) return;
     solver::project_drift(rows_, drift_targets_, drift_mobility_, drift_projection_sweeps, drift_);
     for (body::body_index b = 0; b < bodies_.size(); ++b) {
       const body::body_velocity& m = drift_.moves[b];
