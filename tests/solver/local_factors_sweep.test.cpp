@@ -67,12 +67,18 @@ TEST_SUITE("solver/local_factors_sweep") {
       auto dividing = scene<dividing_config>(method);
       auto factored = scene<factored_config>(method);
       double largest = 0;
+      int open = 0, stick = 0, slide = 0;  // the local solve's cases met by the factored solve
       for (int step = 0; step < 20; ++step) {
         const step_report d = dividing.step();
         const step_report f = factored.step();
         REQUIRE(d.solve.converged);
         REQUIRE(f.solve.converged);
         REQUIRE(dividing.contacts().size() == factored.contacts().size());
+        for (const laws::contact_status st : factored.contact_statuses()) {
+          open += st == laws::contact_status::open;
+          stick += st == laws::contact_status::stick;
+          slide += st == laws::contact_status::slide_positive || st == laws::contact_status::slide_negative;
+        }
         for (std::size_t c = 0; c < dividing.contacts().size(); ++c)
           largest = std::max(largest, std::abs(dividing.contacts()[c].r_n));
         // Both solves stop at the tolerance 1e-7 on the velocity change: the impulses agree to a
@@ -83,6 +89,10 @@ TEST_SUITE("solver/local_factors_sweep") {
           CHECK(std::abs(factored.contacts()[c].r_t - dividing.contacts()[c].r_t) <= 1e-6 * largest);
         }
       }
+      // The scene reaches every case of the local solve whose divisions the factors replace.
+      CHECK(open > 0);
+      CHECK(stick > 0);
+      CHECK(slide > 0);
       // The bodies did not drift apart either: the heavy block's height to 1 nm.
       const auto top = static_cast<body::body_index>(dividing.bodies().size() - 1);
       CHECK(std::abs(factored.bodies().position(top).y() - dividing.bodies().position(top).y()) < 1e-9);
