@@ -430,7 +430,23 @@ if(CDBCM_BUILD_APPS AND CDBCM_PYTHON3)
            COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/grinding_kinetics.py"
                    --group "x=${PROJECT_SOURCE_DIR}/tests/data/grinding_kinetics/run_*")
   set_tests_properties(grinding_kinetics/two_runs PROPERTIES LABELS mill ENVIRONMENT PYTHONIOENCODING=utf-8
-                       PASS_REGULAR_EXPRESSION "\\| x \\| 2 \\| 0\\.150 ± 0\\.071 \\| 0\\.300 ± 0\\.000 \\|.*\\| x \\| 0\\.550 ± 0\\.071 \\| 1\\.500 ± 0\\.141 \\| 1\\.00 ± 0\\.00 \\| 1\\.50 ± 0\\.00 \\| 2\\.500 ± 0\\.707 \\| 0\\.375 ± 0\\.177 \\| 0\\.188 ± 0\\.124 \\| 0\\.100 ± 0\\.000 \\|")
+                       PASS_REGULAR_EXPRESSION "\\| x \\| 2 \\| 0\\.150 ± 0\\.071 \\| 0\\.300 ± 0\\.000 \\|.*\\| x \\| 0\\.550 ± 0\\.071 \\| - \\| 1\\.500 ± 0\\.141 \\| 1\\.00 ± 0\\.00 \\| 1\\.50 ± 0\\.00 \\| 2\\.500 ± 0\\.707 \\| 0\\.375 ± 0\\.177 \\| 0\\.188 ± 0\\.124 \\| 0\\.100 ± 0\\.000 \\|")
+  # A run that has not completed (in_progress: 1.5 revolutions written, <d>/<d0> 1 -> 0.9 -> 0.7,
+  # area-weighted 0.9 at the end) is refused by name without --partial; with it, the drops stop at
+  # the shortest run's last whole revolution (revolution 1: 0.1), the runs column says it is
+  # partial, and its end state is read as written: drum work 3 J/m over 1.5 revolutions (2.0 per
+  # revolution), ball-ball dissipation 0.7 of 2.5 (0.28), wall 0.6 of 2.5 (0.24).
+  add_test(NAME grinding_kinetics/incomplete_refused
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/grinding_kinetics.py"
+                   --group "y=${PROJECT_SOURCE_DIR}/tests/data/grinding_kinetics/in_progress")
+  set_tests_properties(grinding_kinetics/incomplete_refused PROPERTIES LABELS mill
+                       PASS_REGULAR_EXPRESSION "in_progress did not complete \\(--partial counts it as far as it got\\)")
+  add_test(NAME grinding_kinetics/partial
+           COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/grinding_kinetics.py" --partial
+                   --group "x=${PROJECT_SOURCE_DIR}/tests/data/grinding_kinetics/run_*"
+                   --group "y=${PROJECT_SOURCE_DIR}/tests/data/grinding_kinetics/in_progress")
+  set_tests_properties(grinding_kinetics/partial PROPERTIES LABELS mill ENVIRONMENT PYTHONIOENCODING=utf-8
+                       PASS_REGULAR_EXPRESSION "\\| case \\| runs \\| rev 1 \\|\n.*\n.*\n\\| y \\| 1 \\(1 partial, from 1\\.50 revolutions\\) \\| 0\\.100 ± 0\\.000 \\|\n.*\\| y \\| 0\\.700 ± 0\\.000 \\| 0\\.900 ± 0\\.000 \\| 1\\.300 ± 0\\.000 \\| 1\\.00 ± 0\\.00 \\| 1\\.50 ± 0\\.00 \\| 2\\.000 ± 0\\.000 \\| 0\\.280 ± 0\\.000 \\| 0\\.240 ± 0\\.000 \\| 0\\.100 ± 0\\.000 \\|")
   # tools/plot_breakage_maps.py draws groups of the same drum and refuses a run of another drum.
   add_test(NAME plot_breakage_maps/two_groups
            COMMAND "${CDBCM_PYTHON3}" "${PROJECT_SOURCE_DIR}/tools/plot_breakage_maps.py"

@@ -22,8 +22,15 @@ seed-to-seed standard deviation:
   and the new specific surface per unit of the drum's work, (S/S0 - 1) per J/m (the energy
   efficiency of the grinding).
 
-The groups' cases must share the drum and its sampling (the same preset under the configs); a run
-that did not complete is refused by name.
+The groups' cases must share the drum and its sampling (the same preset under the configs). A run
+that did not complete is refused by name, unless --partial is given: then a run still going or
+stopped (a long run between its checkpoints and --resume) counts with the revolutions it has
+written, and the tables say how many of a group's runs are partial. The drops are tabulated up to
+the shortest run's last whole revolution.
+
+Where the series has it, the end-of-run area-weighted <d>/<d0> (mean_size_ratio_area_weighted) is
+given beside the number mean: it weighs each fragment by its area, so it falls only when mass moves
+to small fragments, while the number mean also falls when chips split off a large particle.
 """
 import csv
 import json
@@ -42,16 +49,21 @@ def fail(message):
     sys.exit(f"grinding_kinetics: {message}")
 
 
-def read_run(folder):
-    """One run's kinetics: per-revolution drops, threshold crossings, final state and energy."""
+def read_run(folder, partial=False):
+    """One run's kinetics: per-revolution drops, threshold crossings, final state and energy. With
+    `partial`, a run that has not completed (or has no summary.json yet) counts with what it wrote."""
     summary_path = os.path.join(folder, "summary.json")
+    completed = False
     try:
         with open(summary_path) as f:
-            summary = json.load(f)
+            completed = bool(json.load(f).get("completed", False))
+    except FileNotFoundError:
+        if not partial:
+            fail(f"{summary_path}: no such file (a run still going? --partial counts it as far as it got)")
     except (OSError, ValueError) as e:
         fail(f"{summary_path}: {e}")
-    if not summary.get("completed", False):
-        fail(f"{folder} did not complete")
+    if not completed and not partial:
+        fail(f"{folder} did not complete (--partial counts it as far as it got)")
     series_path = os.path.join(folder, "timeseries.csv")
     try:
         with open(series_path, newline="") as f:
@@ -81,12 +93,15 @@ def read_run(folder):
     last = rows[-1]
     work = float(last["drum_work"])
     dissipated = sum(float(last[k]) for k in DISSIPATION)
+    weighted = last.get("mean_size_ratio_area_weighted")
     return {
         "folder": folder,
+        "completed": completed,
         "revolutions": rev[-1],
         "drops": drops,
         "crossings": crossings,
         "mean_size_ratio": size[-1],
+        "mean_size_ratio_area_weighted": float(weighted) if weighted not in (None, "") else None,
         "specific_surface_ratio": float(last["specific_surface_ratio"]),
         "work_per_revolution": work / rev[-1] if rev[-1] > 0 else float("nan"),
         "ball_ball_share": float(last["dissipated_ball_ball"]) / dissipated if dissipated > 0 else float("nan"),
@@ -107,9 +122,11 @@ def mean_std(values):
 
 def group_figures(runs):
     whole = min(len(r["drops"]) for r in runs)
-    figures = {"runs": len(runs), "drops": [mean_std([r["drops"][n] for r in runs]) for n in range(whole)]}
+    figures = {"runs": len(runs), "partial": sum(not r["completed"] for r in runs),
+               "revolutions": min(r["revolutions"] for r in runs),
+               "drops": [mean_std([r["drops"][n] for r in runs]) for n in range(whole)]}
     figures["crossings"] = {t: mean_std([r["crossings"][t] for r in runs]) for t in THRESHOLDS}
-    for key in ("mean_size_ratio", "specific_surface_ratio", "work_per_revolution", "ball_ball_share",
+    for key in ("mean_size_ratio", "mean_size_ratio_area_weighted", "specific_surface_ratio", "work_per_revolution", "ball_ball_share",
                 "wall_share", "surface_per_work"):
         figures[key] = mean_std([r[key] for r in runs])
     return figures
@@ -120,22 +137,31 @@ def fmt(stat, digits):
     return "-" if m is None else f"{m:.{digits}f} ± {s:.{digits}f}"
 
 
+def runs_cell(f):
+    """The runs column: their number, and how many are partial and how far the shortest got."""
+    if f["partial"] == 0:
+        return str(f["runs"])
+    return f"{f['runs']} ({f['partial']} partial, from {f['revolutions']:.2f} revolutions)"
+
+
 def markdown(groups):
     whole = min(len(f["drops"]) for _, f in groups)
     lines = ["Drop of <d>/<d0> within each revolution (mean ± seed-to-seed standard deviation):", "",
              "| case | runs | " + " | ".join(f"rev {n + 1}" for n in range(whole)) + " |",
              "|---|---|" + "---|" * whole]
     for label, f in groups:
-        lines.append(f"| {label} | {f['runs']} | " + " | ".join(fmt(d, 3) for d in f["drops"][:whole]) + " |")
-    lines += ["", "| case | <d>/<d0> | S/S0 | revolutions to <d>/<d0> = 0.9 | to 0.7 | drum work per revolution (J/m) "
-              "| ball-ball share of the dissipation | wall share | (S/S0 - 1) per J/m of drum work |",
-              "|---|---|---|---|---|---|---|---|---|"]
+        lines.append(f"| {label} | {runs_cell(f)} | " + " | ".join(fmt(d, 3) for d in f["drops"][:whole]) + " |")
+    lines += ["", "| case | <d>/<d0> | area-weighted <d>/<d0> | S/S0 | revolutions to <d>/<d0> = 0.9 | to 0.7 "
+              "| drum work per revolution (J/m) | ball-ball share of the dissipation | wall share "
+              "| (S/S0 - 1) per J/m of drum work |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for label, f in groups:
         cross = []
         for t in THRESHOLDS:
             m, s, n = f["crossings"][t]
             cross.append("-" if m is None else f"{m:.2f} ± {s:.2f}" + ("" if n == f["runs"] else f" [{n}]"))
-        lines.append(f"| {label} | {fmt(f['mean_size_ratio'], 3)} | {fmt(f['specific_surface_ratio'], 3)} | "
+        lines.append(f"| {label} | {fmt(f['mean_size_ratio'], 3)} | {fmt(f['mean_size_ratio_area_weighted'], 3)} | "
+                     f"{fmt(f['specific_surface_ratio'], 3)} | "
                      f"{cross[0]} | {cross[1]} | {fmt(f['work_per_revolution'], 3)} | {fmt(f['ball_ball_share'], 3)} | "
                      f"{fmt(f['wall_share'], 3)} | {fmt(f['surface_per_work'], 3)} |")
     return "\n".join(lines) + "\n"
@@ -146,10 +172,13 @@ def main():
     cli_common.add_group_option(ap)
     ap.add_argument("--markdown", help="also write the tables to this file")
     ap.add_argument("--json", help="write every run's and group's figures to this file")
+    ap.add_argument("--partial", action="store_true",
+                    help="count runs that have not completed (still going, or stopped for --resume) as far as "
+                         "they got")
     args = ap.parse_args()
     groups, per_run = [], {}
     for label, folders in cli_common.run_groups(ap, args.group):
-        runs = [read_run(f) for f in folders]
+        runs = [read_run(f, args.partial) for f in folders]
         groups.append((label, group_figures(runs)))
         per_run[label] = runs
     text = markdown(groups)
