@@ -455,6 +455,10 @@ class simulation {
     ar.io(velocity_floor_);
     ar.io(fragments_);
     if constexpr (requires { sweep_.serialize(ar); }) sweep_.serialize(ar);
+    if constexpr (Archive::loading) {  // the restored pairs are tested again
+      apart_in_fragment_.clear();
+      apart_pairs_.clear();
+    }
   }
 
   // --- time stepping -------------------------------------------------------------------------
@@ -592,14 +596,30 @@ class simulation {
     // Sized by the last step's manifolds (it grows if more come): most neighbour pairs are
     // bonded cells, which never reach the narrow phase.
     manifold_cache_next_.reset(manifold_cache_.size());
-    for (const auto& [a, b] : neighbours_.pairs()) {
+    const auto& pairs = neighbours_.pairs();
+    if (rebuilt || apart_in_fragment_.size() != pairs.size()) carry_apart_pairs(pairs);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const auto [a, b] = pairs[k];
       if (!bodies_.is_dynamic(a) && !bodies_.is_dynamic(b)) continue;
       // A bonded pair is handled by its bond points only (no double constraint at gap 0).
       if (a < excluded_partners_.size() && !excluded_partners_[a].empty() && pair_excluded(a, b)) continue;
+      // Two cells of one locked fragment found apart since it locked stay apart: their relative
+      // geometry is the fragment's rigid pose (up to rounding). About half of the narrow phase's
+      // pairs at full scale (docs/performance.md, "The bonded step").
+      std::uint64_t rigid_pose = 0;
+      if (fragments_.enabled()) {
+        const std::int32_t g = fragments_.fragment_of(a);
+        if (g >= 0 && g == fragments_.fragment_of(b))
+          rigid_pose = fragments_.lock_serial(static_cast<std::size_t>(g));
+      }
+      if (rigid_pose != 0 && apart_in_fragment_[k] == rigid_pose) continue;
       const solver::contact_key pair{solver::pair_key(a, b), 0};
       const contact::pair_manifold* previous = manifold_cache_.find(pair);
       const contact::pair_manifold m = contact::collide_polygons(view(a), view(b), alert, previous);
-      if (m.count == 0) continue;
+      if (m.count == 0) {
+        apart_in_fragment_[k] = rigid_pose;
+        continue;
+      }
       manifold_cache_next_.insert(pair, m);
       const body::body_index cand = m.first_is_candidate ? a : b;
       const body::body_index anta = m.first_is_candidate ? b : a;
@@ -636,6 +656,21 @@ class simulation {
     }
     push_bond_points();
     return rebuilt;
+  }
+
+  // The Verlet list was rebuilt: the pairs found apart inside a locked fragment keep their mark
+  // under the new list's order (both lists are sorted, so one merge walk), the new pairs start
+  // unmarked. In a flowing charge the list is rebuilt every few steps while most fragments stay
+  // locked for hundreds.
+  void carry_apart_pairs(const std::vector<contact::body_pair>& pairs) {
+    apart_carried_.assign(pairs.size(), 0);
+    if (apart_pairs_.size() == apart_in_fragment_.size())
+      for (std::size_t k = 0, o = 0; k < pairs.size() && o < apart_pairs_.size(); ++k) {
+        while (o < apart_pairs_.size() && apart_pairs_[o] < pairs[k]) ++o;
+        if (o < apart_pairs_.size() && apart_pairs_[o] == pairs[k]) apart_carried_[k] = apart_in_fragment_[o];
+      }
+    apart_in_fragment_.swap(apart_carried_);
+    apart_pairs_.assign(pairs.begin(), pairs.end());
   }
 
   // Bonded points are persistent: their frame is rebuilt each step from the material points
@@ -940,6 +975,11 @@ class simulation {
   std::vector<std::vector<body::body_index>> excluded_partners_;
   std::vector<breakage_event> events_;
   std::vector<std::uint8_t> just_broke_;
+  // Per neighbour pair (the Verlet list's order, carried over when it is rebuilt): the lock_serial
+  // of the locked fragment whose two cells the narrow phase found apart, or 0 (detect()). Not
+  // saved: after a restore the pairs are tested again, with the same result.
+  std::vector<std::uint64_t> apart_in_fragment_, apart_carried_;
+  std::vector<contact::body_pair> apart_pairs_;      // the pairs apart_in_fragment_ is indexed by
   std::vector<solver::drift_target> drift_targets_;  // the drift projection's points, its
   std::vector<body::body_velocity> drift_mobility_;  // bodies' mobilities
   solver::drift_workspace drift_;                    // and its buffers

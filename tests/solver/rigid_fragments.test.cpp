@@ -232,6 +232,58 @@ TEST_SUITE("solver/rigid_fragments") {
     CHECK(balance.relative_residual(rhs, r) < 1e-13);
   }
 
+  TEST_CASE(
+      "a locked fragment keeps its lock serial while its pose is rigid, a fresh one after a restore "
+      "or a relock, and the detection that relies on it restores bit for bit") {
+    // The detection skips the pairs of cells of one locked fragment that it found apart under the
+    // same lock serial (simulation::detect); the skip is sound only if the serial changes whenever
+    // the cells' relative geometry may have.
+    drop_scene a(tight_parameters(solver::fragment_mode::rigid), true);
+    REQUIRE(a.cells >= 10);
+    a.sim.step();
+    REQUIRE(a.sim.fragments().fragment_count() == 1);
+    REQUIRE(a.sim.fragments().locked(0));
+    const std::uint64_t s0 = a.sim.fragments().lock_serial(0);
+    CHECK(s0 != 0);
+    for (int k = 0; k < 200; ++k) {
+      a.sim.step();
+      REQUIRE(a.sim.fragments().locked(0));
+      REQUIRE(a.sim.fragments().lock_serial(0) == s0);
+    }
+    // Restored into a fresh simulation: a serial of its own, and the same trajectory to the bit
+    // over the landing (the copy tests every pair again, the original skips the apart ones).
+    io::checkpoint_writer w("fragments");
+    w.io(a.sim);
+    drop_scene b(tight_parameters(solver::fragment_mode::rigid), true);
+    io::checkpoint_reader r(w.contents(), "memory", "fragments");
+    r.io(b.sim);
+    r.finish();
+    std::uint32_t contacts = 0;
+    for (int k = 0; k < 600; ++k) {
+      const step_report ra = a.sim.step(), rb = b.sim.step();
+      REQUIRE(ra.contacts == rb.contacts);
+      contacts = std::max(contacts, ra.contacts);
+      for (body::body_index c = 0; c < a.cells; ++c) {
+        REQUIRE(a.sim.bodies().position(c).x() == b.sim.bodies().position(c).x());
+        REQUIRE(a.sim.bodies().position(c).y() == b.sim.bodies().position(c).y());
+        REQUIRE(a.sim.bodies().angle(c) == b.sim.bodies().angle(c));
+      }
+    }
+    CHECK(contacts > 0);  // it landed within those steps
+    CHECK(b.sim.fragments().lock_serial(0) != 0);
+    // A cell moved from outside unlocks the fragment (serial 0); it locks again in a new pose.
+    a.sim.bodies().set_position(0, a.sim.bodies().position(0) + vec2(1e-7, 0), a.sim.bodies().angle(0));
+    a.sim.step();
+    CHECK(a.sim.fragments().lock_serial(0) == 0);
+    std::uint64_t relocked = 0;
+    for (int k = 0; k < 100 && relocked == 0; ++k) {
+      a.sim.step();
+      relocked = a.sim.fragments().lock_serial(0);
+    }
+    CHECK(relocked != 0);
+    CHECK(relocked != s0);
+  }
+
   TEST_CASE("an intact particle falls, lands and slides exactly as the same rigid polygon") {
     drop_scene polygon(tight_parameters(solver::fragment_mode::cells), false);
     drop_scene rigid(tight_parameters(solver::fragment_mode::rigid), true);

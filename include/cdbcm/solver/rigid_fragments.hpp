@@ -177,6 +177,10 @@ class rigid_fragments {
   std::span<const body::body_index> cells(std::size_t g) const { return groups_[g].cells; }
   /// The fragment of body b, or -1.
   std::int32_t fragment_of(body::body_index b) const { return b < group_of_.size() ? group_of_[b] : -1; }
+  /// A number that stays the same exactly while fragment g stays locked in one rigid pose of its
+  /// cells (taken anew at every lock, and after a restore), and 0 when g is not locked: two cells
+  /// of g keep their relative geometry, up to rounding, while it does not change.
+  std::uint64_t lock_serial(std::size_t g) const { return groups_[g].locked ? groups_[g].lock_serial : 0; }
 
   // --- the step's stages, called by the simulation ----------------------------------------------
 
@@ -192,10 +196,12 @@ class rigid_fragments {
     dirty_ = false;
     for (group& g : groups_) {
       if (!g.locked) continue;
-      if (moved_from_outside(bodies, g))
+      if (moved_from_outside(bodies, g)) {
         unlock(g);
-      else if (!g.balance_ready)
+      } else if (!g.balance_ready) {
         build_balance(g, glue);  // after a restore
+        g.lock_serial = ++lock_serials_;
+      }
     }
     std::uint32_t relocked = 0;
     for (group& g : groups_) {
@@ -378,8 +384,9 @@ class rigid_fragments {
     std::vector<body::body_index> cells;  // ascending
     std::vector<std::uint32_t> points;    // internal glue points
     bool locked = false;
-    bool all_stuck = false;     // this step: every internal point intact and sticking
-    bool unlocked_now = false;  // unlocked by this round's check
+    std::uint64_t lock_serial = 0;  // lock_serial(); not saved, taken anew after a restore
+    bool all_stuck = false;         // this step: every internal point intact and sticking
+    bool unlocked_now = false;      // unlocked by this round's check
     int streak = 0;
     double mass = 0, inertia = 0;  // kg/m; kg m about the centroid
     geometry::vec2 x{0, 0}, x_mid{0, 0}, v{0, 0};
@@ -413,7 +420,10 @@ class rigid_fragments {
       ar.io(written_x);
       ar.io(written_phi);
       ar.io(written_v);
-      if constexpr (Archive::loading) balance_ready = false;
+      if constexpr (Archive::loading) {
+        balance_ready = false;
+        lock_serial = 0;  // a fresh one at the next begin_step
+      }
     }
   };
 
@@ -538,6 +548,7 @@ class rigid_fragments {
     }
     build_balance(g, glue);
     g.locked = true;
+    g.lock_serial = ++lock_serials_;
     g.streak = 0;
   }
 
@@ -1041,6 +1052,7 @@ class rigid_fragments {
   fragment_parameters params_;
   bool dirty_ = true;
   bool built_ = false;
+  std::uint64_t lock_serials_ = 0;  // the last lock_serial handed out (not saved)
   std::vector<group> groups_;
   std::vector<std::int32_t> group_of_;   // per body
   std::vector<std::uint32_t> local_of_;  // per body: its index in its fragment
