@@ -605,7 +605,7 @@ class simulation {
       if (a < excluded_partners_.size() && !excluded_partners_[a].empty() && pair_excluded(a, b)) continue;
       // Two cells of one locked fragment found apart since it locked stay apart: their relative
       // geometry is the fragment's rigid pose (up to rounding). About half of the narrow phase's
-      // pairs at full scale (docs/performance.md, "The bonded step").
+      // pairs at full scale (docs/performance.md, "The dense bed and the bonded step, measured again").
       std::uint64_t rigid_pose = 0;
       if (fragments_.enabled()) {
         const std::int32_t g = fragments_.fragment_of(a);
