@@ -126,8 +126,8 @@ def group_figures(runs):
                "revolutions": min(r["revolutions"] for r in runs),
                "drops": [mean_std([r["drops"][n] for r in runs]) for n in range(whole)]}
     figures["crossings"] = {t: mean_std([r["crossings"][t] for r in runs]) for t in THRESHOLDS}
-    for key in ("mean_size_ratio", "mean_size_ratio_area_weighted", "specific_surface_ratio", "work_per_revolution", "ball_ball_share",
-                "wall_share", "surface_per_work"):
+    for key in ("mean_size_ratio", "mean_size_ratio_area_weighted", "specific_surface_ratio",
+                "work_per_revolution", "ball_ball_share", "wall_share", "surface_per_work"):
         figures[key] = mean_std([r[key] for r in runs])
     return figures
 

@@ -25,7 +25,7 @@ TEST_CASE("progress_bar: a resumed run's time left counts only the work done sin
   CHECK(progress_bar::seconds_left(3, 0.11, 0.11) == 0);
 }
 
-TEST_CASE("progress_bar: a resumed bar prints the time left from its own rate") {
+TEST_CASE("progress_bar: a resumed bar ends at 100 % with no time left") {
   std::FILE* f = std::tmpfile();
   REQUIRE(f != nullptr);
   {

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -252,25 +253,39 @@ TEST_SUITE("solver/rigid_fragments") {
     }
     // Restored into a fresh simulation: a serial of its own, and the same trajectory to the bit
     // over the landing (the copy tests every pair again, the original skips the apart ones).
-    io::checkpoint_writer w("fragments");
-    w.io(a.sim);
-    drop_scene b(tight_parameters(solver::fragment_mode::rigid), true);
-    io::checkpoint_reader r(w.contents(), "memory", "fragments");
-    r.io(b.sim);
-    r.finish();
+    const auto restored = [&] {
+      io::checkpoint_writer w("fragments");
+      w.io(a.sim);
+      auto copy = std::make_unique<drop_scene>(tight_parameters(solver::fragment_mode::rigid), true);
+      io::checkpoint_reader r(w.contents(), "memory", "fragments");
+      r.io(copy->sim);
+      r.finish();
+      return copy;
+    };
+    const auto same_cells = [&](const bcm_sim& x, const bcm_sim& y) {
+      for (body::body_index c = 0; c < a.cells; ++c) {
+        REQUIRE(x.bodies().position(c).x() == y.bodies().position(c).x());
+        REQUIRE(x.bodies().position(c).y() == y.bodies().position(c).y());
+        REQUIRE(x.bodies().angle(c) == y.bodies().angle(c));
+      }
+    };
+    const auto b = restored();
     std::uint32_t contacts = 0;
     for (int k = 0; k < 600; ++k) {
-      const step_report ra = a.sim.step(), rb = b.sim.step();
+      // Every 20 steps, a copy made just before the step tests every pair of that step: the
+      // original, which skips the pairs it marked apart in earlier steps, must find the same points.
+      const auto fresh = k % 20 == 0 ? restored() : nullptr;
+      const step_report ra = a.sim.step(), rb = b->sim.step();
       REQUIRE(ra.contacts == rb.contacts);
       contacts = std::max(contacts, ra.contacts);
-      for (body::body_index c = 0; c < a.cells; ++c) {
-        REQUIRE(a.sim.bodies().position(c).x() == b.sim.bodies().position(c).x());
-        REQUIRE(a.sim.bodies().position(c).y() == b.sim.bodies().position(c).y());
-        REQUIRE(a.sim.bodies().angle(c) == b.sim.bodies().angle(c));
+      same_cells(a.sim, b->sim);
+      if (fresh) {
+        REQUIRE(fresh->sim.step().contacts == ra.contacts);
+        same_cells(a.sim, fresh->sim);
       }
     }
     CHECK(contacts > 0);  // it landed within those steps
-    CHECK(b.sim.fragments().lock_serial(0) != 0);
+    CHECK(b->sim.fragments().lock_serial(0) != 0);
     // A cell moved from outside unlocks the fragment (serial 0); it locks again in a new pose.
     a.sim.bodies().set_position(0, a.sim.bodies().position(0) + vec2(1e-7, 0), a.sim.bodies().angle(0));
     a.sim.step();
