@@ -51,6 +51,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -259,16 +260,24 @@ int main(int argc, char** argv) {
     if (!load_path.empty()) {
       io::checkpoint_reader in(load_path, fingerprint);
       // The solver settings are stored as their bytes, after their size: a file of another layout
-      // is refused here rather than misread.
+      // is refused here rather than misread. The one older layout read is that of the builds before
+      // focus_extrapolation, the record's last field: their bytes are this record's first ones, and
+      // those builds did not extrapolate.
       std::uint64_t saved_size = 0;
       in.io(saved_size);
-      if (saved_size != sizeof(solver::solver_parameters))
+      constexpr std::size_t before_extrapolation = offsetof(solver::solver_parameters, focus_extrapolation);
+      if (saved_size != sizeof(solver::solver_parameters) && saved_size != before_extrapolation)
         throw input_error("state.load", load_path + " holds solver settings of " +
                                             std::to_string(saved_size) + " bytes, this build's are " +
                                             std::to_string(sizeof(solver::solver_parameters)) +
                                             ": save the state again with this build");
       solver::solver_parameters saved;
-      in.io(saved);
+      if (saved_size == sizeof(solver::solver_parameters)) {
+        in.io(saved);
+      } else {
+        in.read_bytes(&saved, before_extrapolation);
+        saved.focus_extrapolation = 0;
+      }
       const solver::solver_parameters wanted = sim.parameters().solver;
       sim.set_solver_parameters(saved);
       in.io(sim);
@@ -324,7 +333,7 @@ int main(int argc, char** argv) {
     std::vector<int> per_step;
     std::vector<double> per_step_equivalents;
     double kinetic_sum = 0, drum_work = 0, com_angle_sum = 0;
-    double focus_visits = 0;
+    double focus_visits = 0, extrapolations = 0;
     // At the steps that reach the cap: which of the two bounds failed, and by how much.
     std::vector<double> capped_mean, capped_max;
     std::printf("%s, fragments %s: %zu bodies, %zu bonds, built and settled in %.1f s\n", argv[1], argv[2],
@@ -408,6 +417,7 @@ int main(int argc, char** argv) {
             std::max(1.0, static_cast<double>(r.solve.active_points) - r.solve.parked_points);
         const double equivalents = r.solve.iterations + static_cast<double>(r.solve.focus_visits) / swept;
         focus_visits += static_cast<double>(r.solve.focus_visits);
+        extrapolations += r.solve.focus_extrapolations;
         per_step_equivalents.push_back(equivalents);
       }
       subspace += r.solve.subspace_solves;
@@ -474,8 +484,8 @@ int main(int argc, char** argv) {
       for (const double x : e) mean += x / static_cast<double>(e.size());
       std::printf(
           "focused passes: %.0f visits per step; sweep-equivalents per step (sweeps plus the passes' visits "
-          "over the points swept): mean %.1f, median %.1f, 99th percentile %.1f\n",
-          per(focus_visits), mean, at(0.5), at(0.99));
+          "over the points swept): mean %.1f, median %.1f, 99th percentile %.1f; chains extrapolated %.1f\n",
+          per(focus_visits), mean, at(0.5), at(0.99), per(extrapolations));
     }
     if (locked > 0)
       std::printf(

@@ -394,13 +394,14 @@ class simulation {
   void serialize(Archive& ar) {
     const solver::solver_parameters& sp = params_.solver;
     // The depth only where it matters, so that the checkpoints of the other methods stay as they were.
-    const double method = static_cast<double>(sp.method) + 1e-9 * sp.subspace_interval +
-                          (sp.method == solver::solver_method::anderson ? 1e-12 * sp.anderson_depth : 0.0) +
-                          (sp.method == solver::solver_method::focused
-                               ? 1e-12 * sp.focus_sweeps * (1 + sp.focus_threshold) *
-                                     (1 + sp.focus_relaxation) * (1 + static_cast<int>(sp.focus_pass_order))
-                               : 0.0) +
-                          0.25 * sp.park_open;
+    const double method =
+        static_cast<double>(sp.method) + 1e-9 * sp.subspace_interval +
+        (sp.method == solver::solver_method::anderson ? 1e-12 * sp.anderson_depth : 0.0) +
+        (sp.method == solver::solver_method::focused
+             ? 1e-12 * sp.focus_sweeps * (1 + sp.focus_threshold) * (1 + sp.focus_relaxation) *
+                   (1 + static_cast<int>(sp.focus_pass_order)) * (1 + sp.focus_extrapolation)
+             : 0.0) +
+        0.25 * sp.park_open;
     const double tag[15] = {params_.time_step,
                             params_.theta,
                             params_.gravity.x(),

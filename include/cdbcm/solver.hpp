@@ -3,6 +3,7 @@
 // Delassus-level NLGS and its natural-map error. Kept complete by tests/static/umbrella_check.cmake.
 
 #include "cdbcm/solver/anderson_acceleration.hpp"
+#include "cdbcm/solver/chain_extrapolation.hpp"
 #include "cdbcm/solver/contact_row.hpp"
 #include "cdbcm/solver/contact_solver.hpp"
 #include "cdbcm/solver/delassus.hpp"

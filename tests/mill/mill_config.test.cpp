@@ -277,9 +277,10 @@ TEST_CASE("for_each_field lists every key once") {
     ++count;
     keys.insert(std::string(group) + "." + std::string(key));
   });
-  CHECK(count == 47);
-  CHECK(keys.size() == 47);
+  CHECK(count == 48);
+  CHECK(keys.size() == 48);
   CHECK(keys.count("numerics.focus_relaxation") == 1);
+  CHECK(keys.count("numerics.focus_extrapolation") == 1);
   CHECK(keys.count("numerics.focus_order") == 1);
   CHECK(keys.count("numerics.relock_steps") == 1);
   CHECK(keys.count("numerics.sweep") == 1);
@@ -296,7 +297,7 @@ TEST_CASE("every invalid field throws with its dotted key") {
     using T = std::remove_cvref_t<decltype(member)>;
     if constexpr (std::is_same_v<T, double>) keys.push_back(std::string(group) + "." + std::string(key));
   });
-  CHECK(keys.size() == 29);
+  CHECK(keys.size() == 30);
   for (const double bad :
        {std::numeric_limits<double>::quiet_NaN(), -1.0, std::numeric_limits<double>::infinity()}) {
     for (const auto& dotted : keys) {
@@ -371,6 +372,10 @@ TEST_CASE("integer fields out of range") {
   c.numerics.focus_relaxation = 2;  // successive over-relaxation diverges at w >= 2
   CHECK(field_of_error(c) == "numerics.focus_relaxation");
   CHECK(contains(validation_error(c), "(0, 2)"));
+  c.numerics.focus_relaxation = 1.3;
+  c.numerics.focus_extrapolation = -1;
+  CHECK(field_of_error(c) == "numerics.focus_extrapolation");
+  CHECK(contains(validation_error(c), "-1"));
   c = {};
   c.numerics.focus_order = "random";
   CHECK(field_of_error(c) == "numerics.focus_order");

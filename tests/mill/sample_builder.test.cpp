@@ -210,6 +210,7 @@ TEST_CASE("the run's solver settings come from the config's numerics, the focuse
   c.numerics.focus_sweeps = 37;
   c.numerics.focus_threshold = 0.125;
   c.numerics.focus_relaxation = 1.25;
+  c.numerics.focus_extrapolation = 7.5;
   c.numerics.park_open = 0;
   CHECK(mill::run_parameters(c).solver.focus_pass_order == solver::focus_order::blocks);  // the default
   c.numerics.focus_order = "sweep";
@@ -218,6 +219,7 @@ TEST_CASE("the run's solver settings come from the config's numerics, the focuse
   CHECK(p.solver.focus_sweeps == 37);
   CHECK(p.solver.focus_threshold == 0.125);
   CHECK(p.solver.focus_relaxation == 1.25);
+  CHECK(p.solver.focus_extrapolation == 7.5);
   CHECK(p.solver.focus_pass_order == solver::focus_order::sweep);
   CHECK_FALSE(p.solver.park_open);
   c.numerics.solver = "anderson";

@@ -260,7 +260,7 @@ TEST_CASE("to_json has every key, and a written config reads back equal") {
     int keys = 0;
     for (const auto& [group, value] : j.items())
       keys += value.is_object() ? static_cast<int>(value.size()) : 1;
-    CHECK(keys == 47);
+    CHECK(keys == 48);
     CHECK(j["material"].contains("drift_correction"));
     CHECK(j["material"]["drift_stage"] == "position");
     const temp_file f(j.dump(2));

@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "cdbcm/error.hpp"
+#include "cdbcm/laws/bonded_cell.hpp"
 #include "cdbcm/simulation.hpp"
+#include "cdbcm/solver/chain_extrapolation.hpp"
 #include "cdbcm/solver/natural_map_error.hpp"
 #include "physics_support.hpp"
 
@@ -72,9 +74,10 @@ TEST_SUITE("solver/focused") {
                             << visits(fo.solve) << " in " << fo.solve.iterations << " sweeps and "
                             << fo.solve.focus_visits << " pass visits; natural-map error " << e_gs << " and "
                             << e_fo);
-    // Measured: 1.71e6 against 3.0e5 visits (23 070 sweeps against 860 and 238 000 pass visits,
-    // over-relaxed by the default 1.3 while the solve progresses; 3.2e5 unrelaxed): the column is
-    // 14 of the 74 points, and the passes go to it alone.
+    // Measured: 1.71e6 against 3.5e4 visits (23 070 sweeps against 105 and 26 780 pass visits,
+    // over-relaxed by the default 1.3 while the solve progresses, the chain extrapolated; 3.0e5
+    // without the extrapolation, 3.2e5 without either): the column is 14 of the 74 points, and the
+    // passes go to it alone.
     CHECK(visits(fo.solve) < 0.3 * visits(gs.solve));
     // The same stopping test leaves errors of the same size on the same problem: measured 0.0090
     // and 0.0075 relative to |q| (the velocity test at 1e-5, with the light points' W R as its
@@ -105,9 +108,10 @@ TEST_SUITE("solver/focused") {
     const double e_a = error_on(problems[0], plain), e_b = error_on(problems[0], relaxed);
     MESSAGE("visits: w = 1 " << visits(a.solve) << ", w = 1.3 " << visits(b.solve) << "; natural-map error "
                              << e_a << " and " << e_b);
-    // Measured: 3.23e5 against 3.02e5 visits, errors 0.0085 and 0.0075 (1.96e5 with the passes
-    // relaxed throughout: on this column the stall rule returns to plain passes part-way, as the
-    // largest |dU|^2 wanders while the block's weight goes down the column).
+    // Measured (the chain extrapolated in both): 62 600 against 34 550 visits, errors 0.0071 and
+    // 0.0064. Without the extrapolation 3.23e5 against 3.02e5, errors 0.0085 and 0.0075 (1.96e5 with
+    // the passes relaxed throughout: on this column the stall rule returns to plain passes part-way,
+    // as the largest |dU|^2 wanders while the block's weight goes down the column).
     CHECK(visits(b.solve) < visits(a.solve));
     CHECK(e_b < 1.5 * e_a);
     CHECK(e_a < 1.5 * e_b);
@@ -135,6 +139,7 @@ TEST_SUITE("solver/focused") {
       auto sim = row_and_heavy_column(solver::solver_method::focused);
       auto params = sim.parameters();
       params.solver.focus_pass_order = order;
+      params.solver.focus_extrapolation = 0;  // the orders alone (the extrapolation: the test below)
       sim.set_solver_parameters(params.solver);
       const step_report r = sim.step();
       REQUIRE(r.solve.converged);
@@ -156,6 +161,90 @@ TEST_SUITE("solver/focused") {
     CHECK(visits_of[solver::focus_order::alternating] > 1.3 * visits_of[solver::focus_order::interleaved]);
   }
 
+  TEST_CASE("chain extrapolation converges the heavy column to the same problem's solution in fewer visits") {
+    // The column is one chain whose increments per group of passes shrink by a steady factor
+    // (solver/chain_extrapolation.hpp): carried ahead by their geometric sum, the solve needs fewer
+    // visits and still ends on a plain checked sweep, at an error of the same size.
+    std::vector<solver::step_problem> problems;
+    const auto keep = [&problems](const solver::step_problem& p) { problems.push_back(p); };
+    auto off = row_and_heavy_column(solver::solver_method::focused);
+    auto params = off.parameters();
+    params.solver.focus_extrapolation = 0;
+    off.set_solver_parameters(params.solver);
+    auto on = row_and_heavy_column(solver::solver_method::focused);
+    REQUIRE(on.parameters().solver.focus_extrapolation == 20);  // the default
+    off.contact_solver().on_problem = keep;
+    on.contact_solver().on_problem = keep;
+    const step_report a = off.step();
+    const step_report b = on.step();
+    REQUIRE(problems.size() == 2);
+    REQUIRE(a.solve.converged);
+    REQUIRE(b.solve.converged);
+    CHECK(a.solve.focus_extrapolations == 0);
+    CHECK(b.solve.focus_extrapolations > 0);
+    const double e_a = error_on(problems[0], off), e_b = error_on(problems[0], on);
+    MESSAGE("visits: without " << visits(a.solve) << ", with " << visits(b.solve) << " ("
+                               << b.solve.focus_extrapolations << " extrapolations); natural-map error "
+                               << e_a << " and " << e_b);
+    // Measured: 302 530 against 34 550 visits (336 chains extrapolated), errors 0.0069 and 0.0064.
+    CHECK(visits(b.solve) < 0.3 * visits(a.solve));
+    CHECK(e_b < 1.5 * e_a);
+    CHECK(e_a < 1.5 * e_b);
+    for (const auto& c : on.contacts()) CHECK(c.r_n >= 0);
+  }
+
+  TEST_CASE("chain extrapolation carries a chain by its geometric sum, and leaves a cohesive chain alone") {
+    // Two 1 kg/m bodies and the ground: point 0 joins bodies 0 and 1, point 1 body 1 and the ground,
+    // point 2 (a chain of its own) body 2 and the ground. The first group changes the impulses by c,
+    // the second by c / 2: rho = 1/2, so the chain is carried on by c / 2 * rho / (1 - rho) = c / 2.
+    using law_type = laws::bonded_cell<>;
+    const law_type law;
+    std::vector<body::body_velocity> bodies(4);
+    for (int b = 0; b < 3; ++b) bodies[b] = {0, 0, 0, 1.0, 2.0};  // slot 3 is the ground
+    std::vector<solver::contact_row> rows(3);
+    rows[0].i = 0;
+    rows[0].j = 1;
+    rows[1].i = 1;
+    rows[1].j = 3;
+    rows[2].i = 2;
+    rows[2].j = 3;
+    for (auto& c : rows) c.rni = 0.01;  // a lever arm, so that the impulse also turns the bodies
+    std::vector<law_type::point_state> states(3, law.make_point_state(laws::pair_kind::between_bodies));
+    states[2] = law.make_bond_point(0.001);  // point 2's chain holds an intact cohesive point
+    const std::vector<std::uint32_t> hot{0, 1, 2};
+    solver::chain_extrapolation_workspace work;
+    solver::chain_extrapolation<law_type> chains(rows, states, bodies, hot, 20.0, work);
+    const double c[3][2] = {{0.2, 1.0}, {-0.1, 2.0}, {0.3, 0.5}};
+    chains.before_group();
+    for (int p = 0; p < 3; ++p) {
+      rows[p].r_t += c[p][0];
+      rows[p].r_n += c[p][1];
+    }
+    CHECK(chains.after_group() == 0);  // nothing to compare the first change with
+    chains.before_group();
+    for (int p = 0; p < 3; ++p) {
+      rows[p].r_t += 0.5 * c[p][0];
+      rows[p].r_n += 0.5 * c[p][1];
+    }
+    const std::vector<body::body_velocity> before = bodies;
+    CHECK(chains.after_group() == 1);  // the frictional chain only
+    for (int p = 0; p < 2; ++p) {
+      CHECK(rows[p].r_t == doctest::Approx(2.0 * c[p][0]).epsilon(1e-14));
+      CHECK(rows[p].r_n == doctest::Approx(2.0 * c[p][1]).epsilon(1e-14));
+    }
+    CHECK(rows[2].r_t == doctest::Approx(1.5 * c[2][0]).epsilon(1e-14));  // left as the passes left it
+    CHECK(rows[2].r_n == doctest::Approx(1.5 * c[2][1]).epsilon(1e-14));
+    // The bodies took the increments (c / 2 at each point) as impulses: body 1 the pull of point 0
+    // and the push of point 1; body 2 nothing.
+    const double d_n0 = 0.5 * c[0][1], d_n1 = 0.5 * c[1][1];
+    CHECK(bodies[0].vy - before[0].vy == doctest::Approx(d_n0).epsilon(1e-12));
+    CHECK(bodies[1].vy - before[1].vy == doctest::Approx(d_n1 - d_n0).epsilon(1e-12));
+    CHECK(bodies[0].omega - before[0].omega == doctest::Approx(2.0 * 0.01 * d_n0).epsilon(1e-12));
+    CHECK(bodies[2].vx == before[2].vx);
+    CHECK(bodies[2].vy == before[2].vy);
+    CHECK(bodies[3].vy == 0);  // the ground slot never moves
+  }
+
   TEST_CASE("focused passes need a serial sweep order and valid settings, named by field") {
     auto params = testing::analytic_parameters(1e-3);
     params.solver.method = solver::solver_method::focused;
@@ -167,5 +256,8 @@ TEST_SUITE("solver/focused") {
     params.solver.focus_threshold = 0.01;
     params.solver.focus_relaxation = 2;
     CHECK_THROWS_WITH_AS(simulation<>{params}, doctest::Contains("solver.focus_relaxation"), input_error);
+    params.solver.focus_relaxation = 1.3;
+    params.solver.focus_extrapolation = -1;
+    CHECK_THROWS_WITH_AS(simulation<>{params}, doctest::Contains("solver.focus_extrapolation"), input_error);
   }
 }

@@ -214,6 +214,17 @@ class checkpoint_reader {
     }
   }
 
+  /// Overwrites the first n bytes of the plain value at p with the next n bytes, for a record that
+  /// an older build wrote shorter (its fields a prefix of today's): the caller sets the rest.
+  template <class T>
+  void read_bytes(T* p, std::size_t n) {
+    static_assert(detail::plain_data<T>, "checkpoint_reader::read_bytes needs plain data");
+    if (n > sizeof(T)) fail("holds a record longer than this build's (another format?)");
+    need(n);
+    std::memcpy(static_cast<void*>(p), data_.data() + pos_, n);
+    pos_ += n;
+  }
+
   /// Reads a value and throws, naming `what`, unless it equals `expected` (for fingerprints of
   /// structure: body counts, parameters).
   template <class T>

@@ -165,6 +165,10 @@ struct numerics_config {
   /// With solver "focused": the passes' over-relaxation, in (0, 2)
   /// (solver::solver_parameters::focus_relaxation).
   double focus_relaxation = 1.3;
+  /// With solver "focused": the largest factor by which a chain's steady drift is carried ahead
+  /// between two groups of passes, >= 0; 0 switches it off
+  /// (solver::solver_parameters::focus_extrapolation; docs/theory.md, "Chain extrapolation").
+  double focus_extrapolation = 20;
   /// With solver "focused": the order of the passes over the chosen points, one of
   /// solver::focus_order_names: "blocks" (the default: blocks of 16 points drawn anew before every
   /// pass), "interleaved" (storage order dealt into four streams, the fastest), "alternating",
@@ -264,6 +268,7 @@ void for_each_field(Config& c, Visitor&& visit) {
   visit("numerics", "focus_sweeps", c.numerics.focus_sweeps);
   visit("numerics", "focus_threshold", c.numerics.focus_threshold);
   visit("numerics", "focus_relaxation", c.numerics.focus_relaxation);
+  visit("numerics", "focus_extrapolation", c.numerics.focus_extrapolation);
   visit("numerics", "focus_order", c.numerics.focus_order);
   visit("numerics", "sweep", c.numerics.sweep);
   visit("numerics", "sweep_block", c.numerics.sweep_block);
@@ -486,6 +491,7 @@ inline void mill_config::validate() const {
   detail::check_positive("numerics.focus_threshold", numerics.focus_threshold, "");
   detail::check_unit_interval("numerics.focus_threshold", numerics.focus_threshold);
   detail::check("numerics.focus_relaxation", numerics.focus_relaxation, 0, true, 2, true, "");
+  detail::check("numerics.focus_extrapolation", numerics.focus_extrapolation, 0, false, 1e6, false, "");
   solver::parse_focus_order(numerics.focus_order, "numerics.focus_order");
   detail::check_int("numerics.park_open", numerics.park_open, 0, 1);
   detail::check_int("numerics.sweep_threads", numerics.sweep_threads, 0, 4096);

@@ -111,6 +111,7 @@ inline simulation_parameters run_parameters(const mill_config& c) {
   p.solver.focus_sweeps = c.numerics.focus_sweeps;
   p.solver.focus_threshold = c.numerics.focus_threshold;
   p.solver.focus_relaxation = c.numerics.focus_relaxation;
+  p.solver.focus_extrapolation = c.numerics.focus_extrapolation;
   p.solver.focus_pass_order = solver::parse_focus_order(c.numerics.focus_order, "numerics.focus_order");
   p.solver.method = c.numerics.solver == "subspace"   ? solver::solver_method::subspace
                     : c.numerics.solver == "anderson" ? solver::solver_method::anderson

@@ -42,11 +42,13 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "cdbcm/laws/concepts.hpp"
 #include "cdbcm/random.hpp"
+#include "cdbcm/solver/chain_extrapolation.hpp"
 #include "cdbcm/solver/contact_row.hpp"
 #include "cdbcm/solver/nlgs.hpp"
 #include "cdbcm/solver/parameters.hpp"
@@ -65,6 +67,8 @@ struct focus_workspace {
   std::vector<std::uint32_t> blocks;      ///< the blocks' order (focus_order::blocks)
   std::vector<std::uint32_t> cycle;       ///< the orders of focus_order::cycled, one after another
   std::uint64_t visits = 0;               ///< visits of the passes in the current solve
+  std::uint32_t extrapolations = 0;       ///< chains extrapolated in the current solve
+  chain_extrapolation_workspace chains;   ///< solver/chain_extrapolation.hpp
 };
 
 namespace detail {
@@ -98,6 +102,7 @@ class focused_passes {
               // first sweep (detail::take_local_factors).
               laws::HasLocalFactors<Law> ? work.factors.data() : nullptr} {
     focus_.visits = 0;
+    focus_.extrapolations = 0;
   }
 
   /// Nothing before a sweep.
@@ -162,9 +167,17 @@ class focused_passes {
     // points left out were. The last pass records the velocities the next checked sweep compares
     // with when that is the next sweep (check_every = 1), as a full sweep before a checked one does.
     const bool record_last = params_.check_every == 1;
+    // Between the groups, the chains whose impulses drift steadily are carried ahead
+    // (solver/chain_extrapolation.hpp; off at focus_extrapolation = 0).
+    const bool extrapolate = params_.focus_extrapolation > 0;
+    std::optional<chain_extrapolation<Law>> chains;
+    if (extrapolate)
+      chains.emplace(rows_, pass_.states, bodies_, std::span<const std::uint32_t>(focus_.hot),
+                     params_.focus_extrapolation, focus_.chains);
     int done = 0;
     while (done < params_.focus_sweeps) {
       const int group = std::min(group_passes, params_.focus_sweeps - done);
+      if (extrapolate) chains->before_group();
       sweep_sums sums;
       for (int k = 0; k < group; ++k) {
         const bool last = k + 1 == group;
@@ -174,6 +187,7 @@ class focused_passes {
       }
       done += group;
       if (group >= 2 && sums.max_change < bound) break;
+      if (extrapolate) focus_.extrapolations += chains->after_group();
     }
     focus_.visits += static_cast<std::uint64_t>(done) * focus_.hot.size();
   }
@@ -322,6 +336,7 @@ solve_report focused_solve(std::span<contact_row> rows, std::span<const typename
                              detail::focused_passes<Law, Sweep>(rows, states, status, bodies, law, order,
                                                                 theta_h, time_step, params, work, focus));
   r.focus_visits = focus.visits;
+  r.focus_extrapolations = focus.extrapolations;
   return r;
 }
 

@@ -123,6 +123,13 @@ struct solver_parameters {
   /// what the private caches of one core hold, prefetches once the rows come from the shared cache
   /// or memory, where a visit in random order would wait for each load in turn.
   std::size_t prefetch_above_bytes = std::size_t{1} << 21;
+  /// Method focused: the largest factor by which a chain's steady drift is carried ahead between
+  /// two groups of passes (solver/chain_extrapolation.hpp), dimensionless, >= 0; 0 switches the
+  /// extrapolation off. 20, measured on the flowing one-cell bed (500 steps): 410 sweep-equivalents
+  /// per step against 601 without, 414-418 at 50, 460 at 100 (docs/performance.md, "Chain
+  /// extrapolation"). Kept last in this record, so that the first bytes of an older build's
+  /// settings are this one's (benchmarks/mill_steps.cpp reads saved states of that layout).
+  double focus_extrapolation = 20;
 
   /// Throws input_error naming the field (solver.tolerance, ...) of a value out of range.
   void validate() const {
@@ -136,6 +143,7 @@ struct solver_parameters {
     require_in_range("solver.anderson_depth", anderson_depth, 1, 64);
     require_in_range("solver.focus_threshold", focus_threshold, 1e-12, 1.0);
     require_in_range("solver.focus_sweeps", focus_sweeps, 1, 1e6);
+    require_in_range("solver.focus_extrapolation", focus_extrapolation, 0.0, 1e6);
     require_finite("solver.focus_relaxation", focus_relaxation);
     if (!(focus_relaxation > 0 && focus_relaxation < 2))
       throw input_error("solver.focus_relaxation",
@@ -155,6 +163,7 @@ struct solve_report {
   std::uint32_t parked_points = 0;    ///< open points held out of the sweep at its end (park_open)
   std::uint32_t released_points = 0;  ///< parked points the law asked an impulse of, swept since
   std::uint64_t focus_visits = 0;  ///< point visits of the focused passes (method focused), beyond the sweeps
+  std::uint32_t focus_extrapolations = 0;  ///< chains extrapolated by the focused passes (method focused)
 };
 
 }  // namespace cdbcm::solver

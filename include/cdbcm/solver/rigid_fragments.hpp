@@ -285,6 +285,8 @@ class rigid_fragments {
         total.parked_points = r.parked_points;
         total.released_points += r.released_points;
         total.focus_visits += r.focus_visits;
+        total.focus_extrapolations += r.focus_extrapolations;
+        total.focus_extrapolations += r.focus_extrapolations;
         break;
       }
       merge_sides(s, law, order, time_step, velocity_floor, report);
@@ -303,6 +305,7 @@ class rigid_fragments {
       total.parked_points = r.parked_points;
       total.released_points += r.released_points;
       total.focus_visits += r.focus_visits;
+      total.focus_extrapolations += r.focus_extrapolations;
       const auto t2 = clock::now();
       write_back(s, bodies);
       const auto t3 = clock::now();
