@@ -35,6 +35,9 @@
 // contact), so in plain storage order each visit waits for the velocity the previous one wrote;
 // dealt out, consecutive visits are independent and the core overlaps them.
 //
+// Between two groups of passes, a chain whose impulses drift steadily is carried ahead by the
+// geometric sum of its remaining increments (solver/chain_extrapolation.hpp, focus_extrapolation).
+//
 // Measured on 40 steps of the flowing bed written out as FC2D problems (one pass of residuals per
 // selection counted as a sweep): 1 150-1 190 sweep-equivalents per step on average to the
 // natural-map error 1e-6 against 3 542 for plain forward sweeps.
