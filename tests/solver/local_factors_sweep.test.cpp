@@ -62,10 +62,25 @@ simulation<Config> scene(solver::solver_method method) {
 
 TEST_SUITE("solver/local_factors_sweep") {
   TEST_CASE("with the law's quotients taken once per solve, the sweeps end at the same impulses") {
-    for (const auto method : {solver::solver_method::nlgs, solver::solver_method::focused}) {
-      CAPTURE(static_cast<int>(method));
+    // The focused solve without and with chain extrapolation. An extrapolation's alignment test can
+    // go either way for two iterates that differ by rounding, and it carries the chain by up to 20
+    // times a group's change: the two solves then take different paths to the tolerance, and the
+    // indeterminate part of the impulses (how a side's two points share its load) follows the
+    // path. Measured in the -march=native -ffp-contract=fast build: per-point impulses 3e-5 of the
+    // largest apart. So with extrapolation the test compares what the tolerance determines, the
+    // bodies' positions, and the impulses only without it.
+    for (const double extrapolation : {-1.0, 0.0, 20.0}) {
+      const auto method = extrapolation < 0 ? solver::solver_method::nlgs : solver::solver_method::focused;
+      CAPTURE(extrapolation);
       auto dividing = scene<dividing_config>(method);
       auto factored = scene<factored_config>(method);
+      if (extrapolation >= 0) {
+        auto p = dividing.parameters().solver;
+        p.focus_extrapolation = extrapolation;
+        dividing.set_solver_parameters(p);
+        factored.set_solver_parameters(p);
+      }
+      const bool same_path = extrapolation <= 0;
       double largest = 0;
       int open = 0, stick = 0, slide = 0;  // the local solve's cases met by the factored solve
       for (int step = 0; step < 20; ++step) {
@@ -84,10 +99,14 @@ TEST_SUITE("solver/local_factors_sweep") {
         // Both solves stop at the tolerance 1e-7 on the velocity change: the impulses agree to a
         // few times that, relative to the largest (the heavy block's weight over a step), whatever
         // the rounding of products against quotients did to the iterates.
-        for (std::size_t c = 0; c < dividing.contacts().size(); ++c) {
-          CHECK(std::abs(factored.contacts()[c].r_n - dividing.contacts()[c].r_n) <= 1e-6 * largest);
-          CHECK(std::abs(factored.contacts()[c].r_t - dividing.contacts()[c].r_t) <= 1e-6 * largest);
+        if (same_path) {
+          for (std::size_t c = 0; c < dividing.contacts().size(); ++c) {
+            CHECK(std::abs(factored.contacts()[c].r_n - dividing.contacts()[c].r_n) <= 1e-6 * largest);
+            CHECK(std::abs(factored.contacts()[c].r_t - dividing.contacts()[c].r_t) <= 1e-6 * largest);
+          }
         }
+        for (body::body_index b = 0; b < dividing.bodies().size(); ++b)
+          CHECK((factored.bodies().position(b) - dividing.bodies().position(b)).norm() < 1e-9);
       }
       // The scene reaches every case of the local solve whose divisions the factors replace.
       CHECK(open > 0);
