@@ -2,7 +2,9 @@
 // that carry the residual.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -47,6 +49,32 @@ double error_on(const solver::step_problem& sp, const simulation<>& sim) {
     r[k] = {sim.contacts()[sp.row[k]].r_t, sim.contacts()[sp.row[k]].r_n};
   return solver::natural_map_error(sp.problem, r);
 }
+
+/// The first step of the heavy column solved by the focused method with `tweak` applied to its
+/// solver settings: the report, the natural-map error on its own step's problem (the same problem
+/// whatever the settings: the same start and detection), and the least normal impulse returned.
+struct column_solve {
+  step_report report;
+  double error = 0;
+  double least_normal_impulse = 0;
+};
+template <class Tweak>
+column_solve solve_column(Tweak tweak) {
+  auto sim = row_and_heavy_column(solver::solver_method::focused);
+  auto params = sim.parameters().solver;
+  tweak(params);
+  sim.set_solver_parameters(params);
+  std::vector<solver::step_problem> problems;
+  sim.contact_solver().on_problem = [&problems](const solver::step_problem& p) { problems.push_back(p); };
+  column_solve out;
+  out.report = sim.step();
+  REQUIRE(problems.size() == 1);
+  REQUIRE(out.report.solve.converged);
+  out.error = error_on(problems[0], sim);
+  out.least_normal_impulse = std::numeric_limits<double>::infinity();
+  for (const auto& c : sim.contacts()) out.least_normal_impulse = std::min(out.least_normal_impulse, c.r_n);
+  return out;
+}
 }  // namespace
 
 TEST_SUITE("solver/focused") {
@@ -90,33 +118,20 @@ TEST_SUITE("solver/focused") {
     // The column's Gauss-Seidel error shrinks by about 1/(1 + m/M) per pass (M/m = 1000 at the
     // top); successive over-relaxation of the passes shortens that, and the solve still ends on a
     // plain sweep, so both stop at errors of the same size.
-    std::vector<solver::step_problem> problems;
-    const auto keep = [&problems](const solver::step_problem& p) { problems.push_back(p); };
-    auto plain = row_and_heavy_column(solver::solver_method::focused);
-    auto params = plain.parameters();
-    params.solver.focus_relaxation = 1.0;
-    plain.set_solver_parameters(params.solver);
-    auto relaxed = row_and_heavy_column(solver::solver_method::focused);
-    REQUIRE(relaxed.parameters().solver.focus_relaxation == 1.3);  // the default
-    plain.contact_solver().on_problem = keep;
-    relaxed.contact_solver().on_problem = keep;
-    const step_report a = plain.step();
-    const step_report b = relaxed.step();
-    REQUIRE(problems.size() == 2);
-    REQUIRE(a.solve.converged);
-    REQUIRE(b.solve.converged);
-    const double e_a = error_on(problems[0], plain), e_b = error_on(problems[0], relaxed);
-    MESSAGE("visits: w = 1 " << visits(a.solve) << ", w = 1.3 " << visits(b.solve) << "; natural-map error "
-                             << e_a << " and " << e_b);
+    REQUIRE(solver::solver_parameters{}.focus_relaxation == 1.3);  // the default
+    const column_solve a = solve_column([](solver::solver_parameters& p) { p.focus_relaxation = 1.0; });
+    const column_solve b = solve_column([](solver::solver_parameters&) {});
+    MESSAGE("visits: w = 1 " << visits(a.report.solve) << ", w = 1.3 " << visits(b.report.solve)
+                             << "; natural-map error " << a.error << " and " << b.error);
     // Measured (the chain extrapolated in both): 62 600 against 34 550 visits, errors 0.0071 and
     // 0.0064. Without the extrapolation 3.23e5 against 3.02e5, errors 0.0085 and 0.0075 (1.96e5 with
     // the passes relaxed throughout: on this column the stall rule returns to plain passes part-way,
     // as the largest |dU|^2 wanders while the block's weight goes down the column).
-    CHECK(visits(b.solve) < visits(a.solve));
-    CHECK(e_b < 1.5 * e_a);
-    CHECK(e_a < 1.5 * e_b);
+    CHECK(visits(b.report.solve) < visits(a.report.solve));
+    CHECK(b.error < 1.5 * a.error);
+    CHECK(a.error < 1.5 * b.error);
     // The returned impulses are admissible: a plain sweep was the last to touch them.
-    for (const auto& c : relaxed.contacts()) CHECK(c.r_n >= 0);
+    CHECK(b.least_normal_impulse >= 0);
   }
 
   TEST_CASE("passes in every order the option offers solve the heavy column to errors of the same size") {
@@ -165,32 +180,19 @@ TEST_SUITE("solver/focused") {
     // The column is one chain whose increments per group of passes shrink by a steady factor
     // (solver/chain_extrapolation.hpp): carried ahead by their geometric sum, the solve needs fewer
     // visits and still ends on a plain checked sweep, at an error of the same size.
-    std::vector<solver::step_problem> problems;
-    const auto keep = [&problems](const solver::step_problem& p) { problems.push_back(p); };
-    auto off = row_and_heavy_column(solver::solver_method::focused);
-    auto params = off.parameters();
-    params.solver.focus_extrapolation = 0;
-    off.set_solver_parameters(params.solver);
-    auto on = row_and_heavy_column(solver::solver_method::focused);
-    REQUIRE(on.parameters().solver.focus_extrapolation == 20);  // the default
-    off.contact_solver().on_problem = keep;
-    on.contact_solver().on_problem = keep;
-    const step_report a = off.step();
-    const step_report b = on.step();
-    REQUIRE(problems.size() == 2);
-    REQUIRE(a.solve.converged);
-    REQUIRE(b.solve.converged);
-    CHECK(a.solve.focus_extrapolations == 0);
-    CHECK(b.solve.focus_extrapolations > 0);
-    const double e_a = error_on(problems[0], off), e_b = error_on(problems[0], on);
-    MESSAGE("visits: without " << visits(a.solve) << ", with " << visits(b.solve) << " ("
-                               << b.solve.focus_extrapolations << " extrapolations); natural-map error "
-                               << e_a << " and " << e_b);
+    REQUIRE(solver::solver_parameters{}.focus_extrapolation == 20);  // the default
+    const column_solve a = solve_column([](solver::solver_parameters& p) { p.focus_extrapolation = 0; });
+    const column_solve b = solve_column([](solver::solver_parameters&) {});
+    CHECK(a.report.solve.focus_extrapolations == 0);
+    CHECK(b.report.solve.focus_extrapolations > 0);
+    MESSAGE("visits: without " << visits(a.report.solve) << ", with " << visits(b.report.solve) << " ("
+                               << b.report.solve.focus_extrapolations
+                               << " extrapolations); natural-map error " << a.error << " and " << b.error);
     // Measured: 302 530 against 34 550 visits (336 chains extrapolated), errors 0.0069 and 0.0064.
-    CHECK(visits(b.solve) < 0.3 * visits(a.solve));
-    CHECK(e_b < 1.5 * e_a);
-    CHECK(e_a < 1.5 * e_b);
-    for (const auto& c : on.contacts()) CHECK(c.r_n >= 0);
+    CHECK(visits(b.report.solve) < 0.3 * visits(a.report.solve));
+    CHECK(b.error < 1.5 * a.error);
+    CHECK(a.error < 1.5 * b.error);
+    CHECK(b.least_normal_impulse >= 0);
   }
 
   TEST_CASE("chain extrapolation carries a chain by its geometric sum, and leaves a cohesive chain alone") {

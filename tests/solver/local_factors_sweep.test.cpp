@@ -69,18 +69,22 @@ TEST_SUITE("solver/local_factors_sweep") {
     // path. Measured in the -march=native -ffp-contract=fast build: per-point impulses 3e-5 of the
     // largest apart. So with extrapolation the test compares what the tolerance determines, the
     // bodies' positions, and the impulses only without it.
-    for (const double extrapolation : {-1.0, 0.0, 20.0}) {
-      const auto method = extrapolation < 0 ? solver::solver_method::nlgs : solver::solver_method::focused;
-      CAPTURE(extrapolation);
-      auto dividing = scene<dividing_config>(method);
-      auto factored = scene<factored_config>(method);
-      if (extrapolation >= 0) {
-        auto p = dividing.parameters().solver;
-        p.focus_extrapolation = extrapolation;
-        dividing.set_solver_parameters(p);
-        factored.set_solver_parameters(p);
-      }
-      const bool same_path = extrapolation <= 0;
+    struct variant {
+      solver::solver_method method;
+      double extrapolation;  // focus_extrapolation (the focused solve only)
+    };
+    for (const variant v :
+         {variant{solver::solver_method::nlgs, 0.0}, variant{solver::solver_method::focused, 0.0},
+          variant{solver::solver_method::focused, 20.0}}) {
+      CAPTURE(static_cast<int>(v.method));
+      CAPTURE(v.extrapolation);
+      auto dividing = scene<dividing_config>(v.method);
+      auto factored = scene<factored_config>(v.method);
+      auto p = dividing.parameters().solver;
+      p.focus_extrapolation = v.extrapolation;
+      dividing.set_solver_parameters(p);
+      factored.set_solver_parameters(p);
+      const bool same_path = v.extrapolation == 0;  // exactly as set above
       double largest = 0;
       int open = 0, stick = 0, slide = 0;  // the local solve's cases met by the factored solve
       for (int step = 0; step < 20; ++step) {

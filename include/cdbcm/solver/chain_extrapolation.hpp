@@ -59,8 +59,9 @@ template <class Law>
 class chain_extrapolation {
  public:
   /// Two consecutive groups' changes extrapolate only when their cosine is at least this. Measured
-  /// on the flowing one-cell bed (500 steps, one chain per selection): 0.7 and 0.9 gave 430 and 414
-  /// sweep-equivalents per step, 0.95 508 (fewer chains pass), no test 471.
+  /// on the flowing one-cell bed (500 steps, factors capped at 50): 0.7, 0.8, 0.9 and 0.95 gave 418,
+  /// 446, 414 and 508 sweep-equivalents per step (fewer chains pass at 0.95); one factor per
+  /// selection with no test at all, 471.
   static constexpr double min_alignment = 0.9;
 
   /// Over the chosen points `hot` of rows (indices into rows and states), for bodies; factors above
