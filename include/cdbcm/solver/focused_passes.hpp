@@ -126,7 +126,11 @@ class focused_passes {
   /// Over-relaxation can make Gauss-Seidel cycle on a frictional problem (docs/theory.md,
   /// "Focused passes"). So the passes are over-relaxed (focus_relaxation) only while the solve
   /// progresses: once the largest |dU|^2 at a selection has not fallen below its smallest value so
-  /// far for stall_sweeps sweeps, the rest of the solve takes `relaxation` (plain passes).
+  /// far for stall_sweeps sweeps, the rest of the solve takes `relaxation` (plain passes). The chain
+  /// extrapolation stops with it: a cycling iterate has changes that stay aligned from group to
+  /// group without converging, which the extrapolation takes for steady drift and amplifies
+  /// (docs/performance.md, "Where it cycles": 13 of 1 000 steps at the cap with 5 mm balls,
+  /// against 3 without it).
   static constexpr int stall_sweeps = 100;
 
   /// After a checked sweep that did not converge, sweeps_between sweeps or more after the previous
@@ -147,7 +151,8 @@ class focused_passes {
       smallest_ = largest;
       smallest_at_ = sweep;
     } else if (sweep - smallest_at_ >= stall_sweeps) {
-      pass_.relax = params_.relaxation;  // stalled: plain passes for the rest of the solve
+      stalled_ = true;  // plain passes, no extrapolation, for the rest of the solve
+      pass_.relax = params_.relaxation;
     }
     index_bodies(swept);
     focus_.chosen.assign(rows_.size(), 0);
@@ -172,7 +177,7 @@ class focused_passes {
     const bool record_last = params_.check_every == 1;
     // Between the groups, the chains whose impulses drift steadily are carried ahead
     // (solver/chain_extrapolation.hpp; off at focus_extrapolation = 0).
-    const bool extrapolate = params_.focus_extrapolation > 0;
+    const bool extrapolate = params_.focus_extrapolation > 0 && !stalled_;
     std::optional<chain_extrapolation<Law>> chains;
     if (extrapolate)
       chains.emplace(rows_, pass_.states, bodies_, std::span<const std::uint32_t>(focus_.hot),
@@ -316,6 +321,7 @@ class focused_passes {
   int last_ = -sweeps_between;  // the sweep after which the last selection was made
   double smallest_ = std::numeric_limits<double>::infinity();  // the smallest largest |dU|^2 so far
   int smallest_at_ = 0;                                        // the sweep it was measured at
+  bool stalled_ = false;  // the solve stalled (stall_sweeps): plain passes from here on
 };
 
 }  // namespace detail
