@@ -412,9 +412,13 @@ int main(int argc, char** argv) {
       reduce += r.fragments.reduce_seconds;
       sweeps += r.solve.iterations;
       {
-        // Sweep-equivalents: the sweeps plus the focused passes' visits over the points swept.
-        const double swept =
-            std::max(1.0, static_cast<double>(r.solve.active_points) - r.solve.parked_points);
+        // Sweep-equivalents: the sweeps plus the focused passes' visits over the points swept. With
+        // rigid fragments the passes sweep the reduced problem (its points less the parked ones),
+        // not the cell-level points of the step.
+        const double in_sweep = r.fragments.reduced_points > 0
+                                    ? static_cast<double>(r.fragments.reduced_points)
+                                    : static_cast<double>(r.solve.active_points);
+        const double swept = std::max(1.0, in_sweep - r.solve.parked_points);
         const double equivalents = r.solve.iterations + static_cast<double>(r.solve.focus_visits) / swept;
         focus_visits += static_cast<double>(r.solve.focus_visits);
         extrapolations += r.solve.focus_extrapolations;

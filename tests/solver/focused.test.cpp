@@ -57,6 +57,7 @@ struct column_solve {
   step_report report;
   double error = 0;
   double least_normal_impulse = 0;
+  std::uint32_t passes_extrapolations = 0;  // as the passes counted them in the step's one solve
 };
 template <class Tweak>
 column_solve solve_column(Tweak tweak) {
@@ -71,6 +72,7 @@ column_solve solve_column(Tweak tweak) {
   REQUIRE(problems.size() == 1);
   REQUIRE(out.report.solve.converged);
   out.error = error_on(problems[0], sim);
+  out.passes_extrapolations = sim.contact_solver().focus.extrapolations;
   out.least_normal_impulse = std::numeric_limits<double>::infinity();
   for (const auto& c : sim.contacts()) out.least_normal_impulse = std::min(out.least_normal_impulse, c.r_n);
   return out;
@@ -185,10 +187,13 @@ TEST_SUITE("solver/focused") {
     const column_solve b = solve_column([](solver::solver_parameters&) {});
     CHECK(a.report.solve.focus_extrapolations == 0);
     CHECK(b.report.solve.focus_extrapolations > 0);
+    // The step's report counts each extrapolation once (with nothing locked the fragments' solve
+    // once added the count twice).
+    CHECK(b.report.solve.focus_extrapolations == b.passes_extrapolations);
     MESSAGE("visits: without " << visits(a.report.solve) << ", with " << visits(b.report.solve) << " ("
                                << b.report.solve.focus_extrapolations
                                << " extrapolations); natural-map error " << a.error << " and " << b.error);
-    // Measured: 302 530 against 34 550 visits (336 chains extrapolated), errors 0.0069 and 0.0064.
+    // Measured: 302 530 against 34 550 visits (168 chains extrapolated), errors 0.0069 and 0.0064.
     CHECK(visits(b.report.solve) < 0.3 * visits(a.report.solve));
     CHECK(b.error < 1.5 * a.error);
     CHECK(a.error < 1.5 * b.error);

@@ -286,7 +286,6 @@ class rigid_fragments {
         total.released_points += r.released_points;
         total.focus_visits += r.focus_visits;
         total.focus_extrapolations += r.focus_extrapolations;
-        total.focus_extrapolations += r.focus_extrapolations;
         break;
       }
       merge_sides(s, law, order, time_step, velocity_floor, report);
