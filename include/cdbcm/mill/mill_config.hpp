@@ -168,7 +168,10 @@ struct numerics_config {
   /// With solver "focused": the largest factor by which a chain's steady drift is carried ahead
   /// between two groups of passes, >= 0; 0 switches it off
   /// (solver::solver_parameters::focus_extrapolation; docs/theory.md, "Chain extrapolation").
-  double focus_extrapolation = 20;
+  /// Off in the mill: with 4 balls on the smooth wall it made the charge slip as a block where
+  /// converged Gauss-Seidel and the passes without it cascade (docs/validation.md, "Sixteen
+  /// revolutions, and the extrapolation's slip on the wall").
+  double focus_extrapolation = 0;
   /// With solver "focused": the order of the passes over the chosen points, one of
   /// solver::focus_order_names: "blocks" (the default: blocks of 16 points drawn anew before every
   /// pass), "interleaved" (storage order dealt into four streams, the fastest), "alternating",
