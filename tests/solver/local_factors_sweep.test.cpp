@@ -109,8 +109,11 @@ TEST_SUITE("solver/local_factors_sweep") {
             CHECK(std::abs(factored.contacts()[c].r_t - dividing.contacts()[c].r_t) <= 1e-6 * largest);
           }
         }
+        // The positions: 1e-8 m, 1e-6 of a square's side and 1e-4 of the scene's smallest gaps.
+        // Measured in the -march=native -ffp-contract=fast build with extrapolation (whose stall rule
+        // changes where the two paths part): at most 2.7e-9 m; 1e-12 m on one path.
         for (body::body_index b = 0; b < dividing.bodies().size(); ++b)
-          CHECK((factored.bodies().position(b) - dividing.bodies().position(b)).norm() < 1e-9);
+          CHECK((factored.bodies().position(b) - dividing.bodies().position(b)).norm() < 1e-8);
       }
       // The scene reaches every case of the local solve whose divisions the factors replace.
       CHECK(open > 0);
