@@ -111,7 +111,7 @@ TEST_SUITE("solver/local_factors_sweep") {
         }
         // The positions: 1e-8 m, 1e-6 of a square's side and 1e-4 of the scene's smallest gaps.
         // Measured in the -march=native -ffp-contract=fast build with extrapolation (whose stall rule
-        // changes where the two paths part): at most 2.7e-9 m; 1e-12 m on one path.
+        // changes where the two paths part): at most 2.7e-9 m.
         for (body::body_index b = 0; b < dividing.bodies().size(); ++b)
           CHECK((factored.bodies().position(b) - dividing.bodies().position(b)).norm() < 1e-8);
       }
