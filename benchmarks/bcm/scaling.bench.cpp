@@ -256,10 +256,10 @@ BENCHMARK(BM_bcm_scaling)
     ->UseRealTime();
 
 // BM_sweep_prefetch/<N>/<order>/<prefetch>: the scaling scenes of BM_bcm_scaling (orders 0
-// shuffled, 2 forward, 6 shuffled with rigid fragments; the same cached scenes) with the sweep
-// loop's prefetching off (0: solver_parameters::prefetch_above_bytes at its maximum), automatic (1:
-// the default, on above 2 MiB of rows) or always on (2), so that the three are measured side by side
-// in one process on the same scene, interleaved (`--benchmark_enable_random_interleaving=true
+// shuffled, 2 forward, 4 block_shuffled, 6 shuffled with rigid fragments; the same cached scenes) with the
+// sweep loop's prefetching off (0: solver_parameters::prefetch_above_bytes at its maximum), automatic (1: the
+// default, on above 2 MiB of rows) or always on (2), so that the three are measured side by side in one
+// process on the same scene, interleaved (`--benchmark_enable_random_interleaving=true
 // --benchmark_repetitions=R`). The prefetch changes no result: the scenes at rest run the same
 // steps in every variant.
 template <class Config>
@@ -280,16 +280,19 @@ void BM_sweep_prefetch(benchmark::State& state) {
     measure_prefetch(state, cached<shuffled_config>(n, {}), prefetch);
   else if (order == 2)
     measure_prefetch(state, cached<forward_config>(n, {}), prefetch);
+  else if (order == 4)
+    measure_prefetch(state, cached<block_config>(n, {}), prefetch);
   else
     measure_prefetch(state, cached<rigid_config>(n, {}), prefetch);
   static const char* const names[] = {"off", "automatic", "always"};
   state.SetLabel(std::string(order == 0   ? "shuffled"
                              : order == 2 ? "forward"
+                             : order == 4 ? "block_shuffled (16)"
                                           : "shuffled, rigid fragments") +
                  ", prefetch " + names[prefetch] + ", 1 thread, 50 sweeps");
 }
 BENCHMARK(BM_sweep_prefetch)
-    ->ArgsProduct({{70, 700, 7000}, {0, 2, 6}, {0, 1, 2}})
+    ->ArgsProduct({{70, 700, 7000}, {0, 2, 4, 6}, {0, 1, 2}})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

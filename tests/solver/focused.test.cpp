@@ -193,17 +193,22 @@ TEST_SUITE("solver/focused") {
     MESSAGE("visits: without " << visits(a.report.solve) << ", with " << visits(b.report.solve) << " ("
                                << b.report.solve.focus_extrapolations
                                << " extrapolations); natural-map error " << a.error << " and " << b.error);
-    // Measured: 302 530 against 34 550 visits (168 chains extrapolated), errors 0.0069 and 0.0064.
+    // Measured: 302 530 against 41 630 visits (139 chains extrapolated), errors 0.0069 and 0.0067; 34 550
+    // visits when the wall points' tangential impulses were carried ahead too.
     CHECK(visits(b.report.solve) < 0.3 * visits(a.report.solve));
     CHECK(b.error < 1.5 * a.error);
     CHECK(a.error < 1.5 * b.error);
     CHECK(b.least_normal_impulse >= 0);
   }
 
-  TEST_CASE("chain extrapolation carries a chain by its geometric sum, and leaves a cohesive chain alone") {
+  TEST_CASE(
+      "chain extrapolation carries a chain by its geometric sum, only the normal impulse at the wall, and "
+      "leaves a cohesive chain alone") {
     // Two 1 kg/m bodies and the ground: point 0 joins bodies 0 and 1, point 1 body 1 and the ground,
     // point 2 (a chain of its own) body 2 and the ground. The first group changes the impulses by c,
-    // the second by c / 2: rho = 1/2, so the chain is carried on by c / 2 * rho / (1 - rho) = c / 2.
+    // the second by c / 2: rho = 1/2, so the chain is carried on by c / 2 * rho / (1 - rho) = c / 2,
+    // except the tangential impulse of point 1, which is on the ground (the friction a wall
+    // mobilises is left to the passes).
     using law_type = laws::bonded_cell<>;
     const law_type law;
     std::vector<body::body_velocity> bodies(4);
@@ -235,15 +240,18 @@ TEST_SUITE("solver/focused") {
     }
     const std::vector<body::body_velocity> before = bodies;
     CHECK(chains.after_group() == 1);  // the frictional chain only
-    for (int p = 0; p < 2; ++p) {
-      CHECK(rows[p].r_t == doctest::Approx(2.0 * c[p][0]).epsilon(1e-14));
-      CHECK(rows[p].r_n == doctest::Approx(2.0 * c[p][1]).epsilon(1e-14));
-    }
+    CHECK(rows[0].r_t == doctest::Approx(2.0 * c[0][0]).epsilon(1e-14));
+    CHECK(rows[0].r_n == doctest::Approx(2.0 * c[0][1]).epsilon(1e-14));
+    CHECK(rows[1].r_t == doctest::Approx(1.5 * c[1][0]).epsilon(1e-14));  // on the ground: not carried
+    CHECK(rows[1].r_n == doctest::Approx(2.0 * c[1][1]).epsilon(1e-14));
     CHECK(rows[2].r_t == doctest::Approx(1.5 * c[2][0]).epsilon(1e-14));  // left as the passes left it
     CHECK(rows[2].r_n == doctest::Approx(1.5 * c[2][1]).epsilon(1e-14));
-    // The bodies took the increments (c / 2 at each point) as impulses: body 1 the pull of point 0
-    // and the push of point 1; body 2 nothing.
-    const double d_n0 = 0.5 * c[0][1], d_n1 = 0.5 * c[1][1];
+    // The bodies took the increments (c / 2 at each point, none tangential at point 1) as impulses:
+    // body 1 the pull of point 0 and the push of point 1; body 2 nothing. With n = (0, 1) the
+    // tangent is t = (-1, 0), so a tangential increment d_t moves body i by -d_t in x.
+    const double d_n0 = 0.5 * c[0][1], d_n1 = 0.5 * c[1][1], d_t0 = 0.5 * c[0][0];
+    CHECK(bodies[0].vx - before[0].vx == doctest::Approx(-d_t0).epsilon(1e-12));
+    CHECK(bodies[1].vx - before[1].vx == doctest::Approx(d_t0).epsilon(1e-12));  // nothing from point 1
     CHECK(bodies[0].vy - before[0].vy == doctest::Approx(d_n0).epsilon(1e-12));
     CHECK(bodies[1].vy - before[1].vy == doctest::Approx(d_n1 - d_n0).epsilon(1e-12));
     CHECK(bodies[0].omega - before[0].omega == doctest::Approx(2.0 * 0.01 * d_n0).epsilon(1e-12));

@@ -21,6 +21,18 @@
 // of the seed scatter, and leaving them out kept every statistic within 1.5 (docs/validation.md,
 // "Chain extrapolation").
 //
+// At a point on a wall or the drum (an immovable body) only the normal impulse is carried ahead,
+// never the tangential one. The friction a wall mobilises is the indeterminate part of the solve
+// that decides whether a charge is lifted or slides on the drum: carried ahead, a wall point's
+// tangential impulse leaves its cone and the next visit projects it onto the sliding edge. With
+// both components extrapolated the charge of four 10.3 mm balls slid on the wall in all four seeds
+// (wall share 0.94 against 0.68 without the extrapolation and 0.61 for converged Gauss-Seidel);
+// with the normal alone it cascades as without it (0.74, within 0.8 units of the seed scatter),
+// and the flowing bed keeps the speed (457 sweep-equivalents per step against 470 with both and 632
+// without). Leaving out the wall points altogether made one run of four blow up, and leaving out
+// every chain that touches a wall was slower than no extrapolation (730): the slow chains are
+// those a ball presses against the drum (docs/validation.md, "The extrapolation at the wall").
+//
 // Nothing here decides convergence: the passes go on after an extrapolation, and a solve still
 // ends on a plain checked full sweep, so a converged solution is the same problem's solution. An
 // extrapolated iterate may leave the law's admissible set; the next visit of each point projects
@@ -117,7 +129,9 @@ class chain_extrapolation {
           const double k = w_.factor[w_.chain_of[q]];
           if (k == 0) continue;  // exactly 0: the chain is not extrapolated
           contact_row& c = rows_[hot_[q]];
-          const double d_t = k * w_.change[2 * q], d_n = k * w_.change[2 * q + 1];
+          // On a wall or the drum the normal impulse only (the file comment).
+          const bool on_wall = !(movable(c.i) && movable(c.j));
+          const double d_t = on_wall ? 0.0 : k * w_.change[2 * q], d_n = k * w_.change[2 * q + 1];
           c.r_t += d_t;
           c.r_n += d_n;
           apply_impulse(c, bodies_[c.i], bodies_[c.j], d_t, d_n);
