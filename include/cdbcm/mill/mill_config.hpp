@@ -168,10 +168,11 @@ struct numerics_config {
   /// With solver "focused": the largest factor by which a chain's steady drift is carried ahead
   /// between two groups of passes, >= 0; 0 switches it off
   /// (solver::solver_parameters::focus_extrapolation; docs/theory.md, "Chain extrapolation").
-  /// Off in the mill: with 4 balls on the smooth wall it made the charge slip as a block where
-  /// converged Gauss-Seidel and the passes without it cascade (docs/validation.md, "Sixteen
-  /// revolutions, and the extrapolation's slip on the wall").
-  double focus_extrapolation = 0;
+  /// 20, as in the library: a third of the dense bed's visits, and since the extrapolation carries
+  /// only the normal impulse at a wall point the 4-ball charge cascades as without it; over 24
+  /// seeds of the demo within 1.4 units of the seed scatter of the solve without it
+  /// (docs/validation.md, "The extrapolation at the wall, and 24 seeds of the demo").
+  double focus_extrapolation = 20;
   /// With solver "focused": the order of the passes over the chosen points, one of
   /// solver::focus_order_names: "blocks" (the default: blocks of 16 points drawn anew before every
   /// pass), "interleaved" (storage order dealt into four streams, the fastest), "alternating",
