@@ -24,6 +24,11 @@
 // cap and the solve time per step. compare.merge_sides=0|1 adds such a copy solved in the run's
 // order with side merging of the rigid-fragment solve off or on (solver/side_merge.hpp), and
 // compare.park_open=0|1 one with open points swept or parked (solver/open_parking.hpp).
+// compare.solve=METHOD/TOLERANCE/CAP[/EXTRAPOLATION] adds a copy solved by another solve (METHOD
+// nlgs, focused, subspace or anderson; tolerance; sweep cap; focus_extrapolation, else the run's),
+// to ask whether two solves break the same bonds from the same states: for every copy the last
+// lines give the points it broke, its tensile share, how many of them the run broke in the same
+// step (the same point of the same bond), and its unlocks and re-solves.
 //
 // Clusters of persistently sticking contacts: diagnose.sticking=K counts, after every step, the
 // points that ended closed (R_n > 0) and sticking in each of the last K steps, joins the bodies
@@ -58,6 +63,7 @@
 #include <exception>
 #include <filesystem>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -71,6 +77,35 @@
 #include "cdbcm/mill/sample_builder.hpp"
 
 namespace {
+/// compare.solve's METHOD/TOLERANCE/CAP[/EXTRAPOLATION] applied to the run's solver settings.
+cdbcm::solver::solver_parameters parse_solve(const std::string& spec, cdbcm::solver::solver_parameters p) {
+  using cdbcm::input_error;
+  std::vector<std::string> part;
+  for (std::size_t from = 0; from <= spec.size();) {
+    const std::size_t slash = std::min(spec.find('/', from), spec.size());
+    part.push_back(spec.substr(from, slash - from));
+    from = slash + 1;
+  }
+  if (part.size() < 3 || part.size() > 4)
+    throw input_error("compare.solve", "must be METHOD/TOLERANCE/CAP[/EXTRAPOLATION], got " + spec);
+  using m = cdbcm::solver::solver_method;
+  if (part[0] == "nlgs")
+    p.method = m::nlgs;
+  else if (part[0] == "focused")
+    p.method = m::focused;
+  else if (part[0] == "subspace")
+    p.method = m::subspace;
+  else if (part[0] == "anderson")
+    p.method = m::anderson;
+  else
+    throw input_error("compare.solve", "method must be nlgs, focused, subspace or anderson, got " + part[0]);
+  p.tolerance = std::stod(part[1]);
+  p.max_iterations = std::stoi(part[2]);
+  if (part.size() == 4) p.focus_extrapolation = std::stod(part[3]);
+  p.validate();
+  return p;
+}
+
 /// Sets the field named "group.key" of c from text; false if there is no such field.
 bool set_field(cdbcm::mill::mill_config& c, std::string_view name, const std::string& text) {
   bool found = false;
@@ -238,6 +273,8 @@ int main(int argc, char** argv) {
         compared.push_back("merge_sides=" + arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "compare.park_open") {
         compared.push_back("park_open=" + arg.substr(eq + 1));
+      } else if (arg.substr(0, eq) == "compare.solve") {
+        compared.push_back("solve=" + arg.substr(eq + 1));
       } else if (arg.substr(0, eq) == "compare.sweeps") {
         std::string list = arg.substr(eq + 1);
         for (std::size_t from = 0; from <= list.size();) {
@@ -303,29 +340,29 @@ int main(int argc, char** argv) {
       solver::sweep::selectable order;
       int merge_sides = -1;  // 0 or 1 to solve the copy with side merging off or on; -1 as the run
       int park_open = -1;    // 0 or 1 to solve the copy with open points swept or parked; -1 as the run
+      std::optional<solver::solver_parameters> solve_with;  // compare.solve: the copy's solver settings
       std::vector<int> sweeps;
       long capped = 0;
       double solve = 0;
+      long broken = 0, tensile = 0, shared = 0, unlocks = 0, resolves = 0;
+      double plastic = 0;  // sum over the steps of the bonded points' plastic slip and opening (m)
+      std::vector<breakage_event> step_events;  // the copy's breakage events of the current step
     };
     std::vector<shadow_record> shadows;
     for (const std::string& name : compared) {
-      if (name.rfind("merge_sides=", 0) == 0) {
-        shadows.push_back({sim.sweep_order(), std::stoi(name.substr(12)), -1, {}, 0, 0.0});
-        continue;
-      }
-      if (name.rfind("park_open=", 0) == 0) {
-        shadows.push_back({sim.sweep_order(), -1, std::stoi(name.substr(10)), {}, 0, 0.0});
-        continue;
-      }
-      shadows.push_back({solver::sweep::selectable(solver::sweep::parse_sweep_kind(name, "compare.sweeps"),
-                                                   static_cast<std::uint32_t>(c.numerics.sweep_block),
-                                                   static_cast<std::uint32_t>(c.numerics.sweep_parts),
-                                                   c.numerics.sweep_threads),
-                         -1,
-                         -1,
-                         {},
-                         0,
-                         0.0});
+      shadow_record& shadow = shadows.emplace_back(
+          shadow_record{sim.sweep_order(), -1, -1, std::nullopt, {}, 0, 0.0, 0, 0, 0, 0, 0, 0.0, {}});
+      if (name.rfind("merge_sides=", 0) == 0)
+        shadow.merge_sides = std::stoi(name.substr(12));
+      else if (name.rfind("park_open=", 0) == 0)
+        shadow.park_open = std::stoi(name.substr(10));
+      else if (name.rfind("solve=", 0) == 0)
+        shadow.solve_with = parse_solve(name.substr(6), sim.parameters().solver);
+      else
+        shadow.order = solver::sweep::selectable(solver::sweep::parse_sweep_kind(name, "compare.sweeps"),
+                                                 static_cast<std::uint32_t>(c.numerics.sweep_block),
+                                                 static_cast<std::uint32_t>(c.numerics.sweep_parts),
+                                                 c.numerics.sweep_threads);
     }
     std::string export_index;
     if (!export_dir.empty()) std::filesystem::create_directories(export_dir);
@@ -344,22 +381,57 @@ int main(int argc, char** argv) {
            merged_sides = 0, merged_points = 0, parked = 0, released = 0, glued_points = 0, locked = 0,
            locked_cells = 0;
     long sweeps = 0, subspace = 0, unlocks = 0, resolves = 0, checks = 0, capped = 0;
+    const std::size_t events_at_start = sim.breakage_events().size();
     const auto t0 = clock::now();
+    // The bonded points' plastic displacements at the start of the step, and the sum of their
+    // increments |d delta_t| + |d delta_n| (m) over a step of sim or of a copy: how much the step's
+    // solve made the interfaces yield, which decides later breakage as much as the breaks themselves.
+    using law_type = std::remove_cvref_t<decltype(sim)>::law_type;
+    std::vector<laws::velocity2> plastic_before;
+    const auto plastic_increment = [&](const auto& after) {
+      double sum = 0;
+      for (std::uint32_t k = 0; k < after.bond_count(); ++k)
+        for (int end = 0; end < 2; ++end) {
+          const laws::velocity2 d = law_type::plastic_displacement(after.bond_point_state(k, end));
+          const laws::velocity2& b = plastic_before[2 * k + static_cast<std::size_t>(end)];
+          sum += std::abs(d.t - b.t) + std::abs(d.n - b.n);
+        }
+      return sum;
+    };
+    double run_plastic = 0;
     for (long s = 0; s < steps; ++s) {
+      if (!shadows.empty()) {
+        plastic_before.clear();
+        for (std::uint32_t k = 0; k < sim.bond_count(); ++k)
+          for (int end = 0; end < 2; ++end)
+            plastic_before.push_back(law_type::plastic_displacement(sim.bond_point_state(k, end)));
+      }
       for (shadow_record& shadow : shadows) {
         auto copy = sim;
-        copy.set_sweep_order(shadow.order);
+        // A copy solved by another solve keeps the run's sweep order as it stands (its random
+        // state included), so that compare.solve with the run's own settings repeats the run.
+        if (!shadow.solve_with) copy.set_sweep_order(shadow.order);
         if (shadow.merge_sides >= 0) copy.set_merge_sides(shadow.merge_sides != 0);
         if (shadow.park_open >= 0) {
           solver::solver_parameters sp = copy.parameters().solver;
           sp.park_open = shadow.park_open != 0;
           copy.set_solver_parameters(sp);
         }
+        if (shadow.solve_with) copy.set_solver_parameters(*shadow.solve_with);
+        const std::size_t events_before = copy.breakage_events().size();
         const step_report q = copy.step();
         shadow.sweeps.push_back(q.solve.iterations);
         shadow.capped += !q.solve.converged;
         shadow.solve += q.solve_seconds;
+        shadow.unlocks += q.fragments.unlocks;
+        shadow.resolves += q.fragments.resolves;
+        const auto events = copy.breakage_events().subspan(events_before);
+        shadow.step_events.assign(events.begin(), events.end());
+        shadow.broken += static_cast<long>(events.size());
+        shadow.plastic += plastic_increment(copy);
+        for (const breakage_event& e : events) shadow.tensile += e.mode == breakage_mode::tension;
       }
+      const std::size_t run_events_before = sim.breakage_events().size();
       std::size_t exported = 0;
       std::vector<std::uint32_t> exported_rows;
       const bool exporting = !export_dir.empty() && s % export_every == 0;
@@ -390,6 +462,17 @@ int main(int argc, char** argv) {
                                   "step,contacts,sweeps,converged\n" + export_index);
       }
       if (r.broken_points > 0) sample.particles.update(sim);
+      {
+        // The copies' breakage against the run's, point by point: the same bond and the same point
+        // (its position at the intermediate configuration, computed from the same state in both).
+        const auto run_events = sim.breakage_events().subspan(run_events_before);
+        if (!shadows.empty()) run_plastic += plastic_increment(sim);
+        for (shadow_record& shadow : shadows)
+          for (const breakage_event& e : shadow.step_events)
+            shadow.shared += std::any_of(run_events.begin(), run_events.end(), [&](const breakage_event& f) {
+              return f.bond == e.bond && f.position.x() == e.position.x() && f.position.y() == e.position.y();
+            });
+      }
       {
         // Bulk measures of the charge (file comment): kinetic energy, the drum's work, and the
         // angle of the centre of mass about the drum's axis (the origin), from straight below.
@@ -449,6 +532,7 @@ int main(int argc, char** argv) {
       checks += r.fragments.checks;
     }
     const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+    const std::size_t run_broken = sim.breakage_events().size() - events_at_start;
     const auto per = [&](double x) { return x / static_cast<double>(steps); };
     std::printf(
         "per step: wall %.5f s, solve %.5f s (reduction %.5f, checks %.5f), detection %.5f s, prepare %.5f "
@@ -544,6 +628,13 @@ int main(int argc, char** argv) {
           "%zu; solve %.5f s per step\n",
           compared[k].c_str(), mean, q(0.5), q(0.99), shadows[k].capped, v.size(),
           shadows[k].solve / static_cast<double>(v.size()));
+      const shadow_record& sh = shadows[k];
+      std::printf(
+          "same states, %s: broken points %ld (tension share %.3f), of them broken by the run in the same "
+          "step %ld; the run broke %zu; unlocks %ld, re-solves %ld; plastic increments %.6g m, the run's "
+          "%.6g m\n",
+          compared[k].c_str(), sh.broken, sh.broken > 0 ? static_cast<double>(sh.tensile) / sh.broken : 0.0,
+          sh.shared, run_broken, sh.unlocks, sh.resolves, sh.plastic, run_plastic);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cdbcm_mill_steps: %s\n", e.what());
