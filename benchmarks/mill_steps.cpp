@@ -28,7 +28,8 @@
 // nlgs, focused, subspace or anderson; tolerance; sweep cap; focus_extrapolation, else the run's),
 // to ask whether two solves break the same bonds from the same states: for every copy the last
 // lines give the points it broke, its tensile share, how many of them the run broke in the same
-// step (the same point of the same bond), and its unlocks and re-solves.
+// step (the same point of the same bond), its unlocks and re-solves, and the sum over the steps of
+// the bonded points' plastic increments |d delta_t| + |d delta_n| (m), the copy's and the run's.
 //
 // Clusters of persistently sticking contacts: diagnose.sticking=K counts, after every step, the
 // points that ended closed (R_n > 0) and sticking in each of the last K steps, joins the bodies
